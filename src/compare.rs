@@ -1,0 +1,58 @@
+//! Comparison of trajectories on the common grid: per quantity, the max-abs and RMS difference
+//! of a solver's trajectory against the reference's.
+
+use serde::Serialize;
+
+use crate::solvers::Trajectory;
+
+/// The four compared quantities, in state order and CSV column names.
+pub const QUANTITIES: [&str; 4] = ["theta", "phi", "theta_dot", "phi_dot"];
+
+/// Differences in one quantity (rad or rad/s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Difference {
+    pub max_abs: f64,
+    pub rms: f64,
+}
+
+/// Differences in every quantity, in [`QUANTITIES`] order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ErrorMetrics(pub [Difference; 4]);
+
+impl ErrorMetrics {
+    pub fn theta(&self) -> Difference {
+        self.0[0]
+    }
+    pub fn phi(&self) -> Difference {
+        self.0[1]
+    }
+}
+
+impl Serialize for ErrorMetrics {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(4))?;
+        for (name, d) in QUANTITIES.iter().zip(&self.0) {
+            map.serialize_entry(name, d)?;
+        }
+        map.end()
+    }
+}
+
+/// The differences of `other` against `reference`; both are on the same grid.
+pub fn against(reference: &Trajectory, other: &Trajectory) -> ErrorMetrics {
+    debug_assert_eq!(reference.t.len(), other.t.len());
+    let n = reference.states.len() as f64;
+    ErrorMetrics(std::array::from_fn(|q| {
+        let (max_abs, sum2) = reference
+            .states
+            .iter()
+            .zip(&other.states)
+            .map(|(r, o)| (o[q] - r[q]).abs())
+            .fold((0.0_f64, 0.0), |(m, s), d| (m.max(d), s + d * d));
+        Difference {
+            max_abs,
+            rms: (sum2 / n).sqrt(),
+        }
+    }))
+}

@@ -1,0 +1,67 @@
+//! Typed errors of the library. Input errors (exit code 2 in the binary) carry the file, the
+//! key path, the value and the rule a user needs to fix their scenario; run-time errors (exit
+//! code 1) carry where and when a solver failed.
+
+use thiserror::Error;
+
+/// A scenario that cannot be run as written. Nothing has been computed or written when one of
+/// these is returned.
+#[derive(Debug, Error)]
+pub enum InputError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the scenario: {source}")]
+    Read {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// TOML syntax, an unknown or missing key, or a value of the wrong type; `message` keeps
+    /// the parser's line and column.
+    #[error("{file}: {key}{message}")]
+    Schema {
+        file: String,
+        /// "`key.path`: " or empty when the error is at the top level.
+        key: String,
+        message: String,
+    },
+    /// A value that parses but breaks a rule.
+    #[error("{file}: {key} = {value}: {rule}")]
+    Invalid {
+        file: String,
+        key: String,
+        value: String,
+        rule: String,
+    },
+    /// The scenario asks for something the model cannot provide (for example a periodic orbit
+    /// at a resonance).
+    #[error("{file}: {key}: {message}")]
+    Unsatisfiable {
+        file: String,
+        key: String,
+        message: String,
+    },
+    /// A command-line argument that does not fit the scenario (for example `--solvers` naming a
+    /// solver the scenario does not configure).
+    #[error("{message}")]
+    Argument { message: String },
+}
+
+/// A solver that failed while running a valid scenario.
+#[derive(Debug, Error)]
+pub enum SolveError {
+    #[error("solver `{solver}` failed at t = {t_s} s: {message}")]
+    Failed {
+        solver: String,
+        t_s: f64,
+        message: String,
+    },
+}
+
+/// Writing the outputs failed; the previous outputs, if any, are left as they were.
+#[derive(Debug, Error)]
+#[error("cannot write {path}: {source}")]
+pub struct OutputError {
+    pub path: String,
+    #[source]
+    pub source: std::io::Error,
+}

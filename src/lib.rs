@@ -1,0 +1,17 @@
+//! solidpend cross-validates an analytic model of a rigid-body pendulum, a heavy solid hung on
+//! a short string whose top point moves on an ellipse, against independent numerical solvers.
+//!
+//! The data flow is one way: [`scenario`] (TOML) -> [`model`] (parameters, equations) ->
+//! [`solvers`] (trajectories on one time grid) -> [`compare`] (metrics) -> [`output`] (CSV,
+//! JSON). [`periodic`] finds the exact periodic orbit the comparisons start from; [`run`] ties
+//! the stages together for the command line.
+
+pub mod compare;
+pub mod error;
+pub mod model;
+pub mod output;
+pub mod periodic;
+pub mod run;
+pub mod scenario;
+pub mod solvers;
+pub mod warnings;

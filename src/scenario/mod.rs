@@ -1,0 +1,111 @@
+//! Scenario files: the TOML interface of solidpend (documented key by key in
+//! `scenarios/README.md`). A file is parsed into the raw structures of [`raw`], then validated
+//! once, in [`validate`], into a [`Scenario`] whose every field is known good. Every rejection
+//! names the file, the key path, the value and the rule.
+
+mod raw;
+mod shape;
+mod validate;
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::error::InputError;
+use crate::model::{Groups, Params, State};
+use crate::solvers::{SolverSpec, TimeGrid};
+
+pub use shape::{Shape, ShapeKind};
+
+/// The scenario run when `solidpend run` is given none: the paper's rod with h = 200.
+pub const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/paper-h200.toml");
+/// How the embedded default is named in messages.
+pub const DEFAULT_SOURCE: &str = "<embedded scenarios/paper-h200.toml>";
+
+/// A validated scenario.
+#[derive(Clone, Debug, Serialize)]
+pub struct Scenario {
+    /// `[A-Za-z0-9_-]+`; names the output folder.
+    pub name: String,
+    pub description: Option<String>,
+    /// Where the scenario came from (a path, or the embedded default's label).
+    pub source: String,
+    pub params: Params,
+    #[serde(skip)]
+    pub groups: Groups,
+    /// How the body was given; a shape is kept for drawing and for the engine.
+    pub body: Body,
+    pub initial: Initial,
+    pub time: TimeGrid,
+    /// The solvers to run, `reference` first.
+    pub solvers: Vec<SolverSpec>,
+}
+
+/// How the body's mass properties were given.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "given", rename_all = "kebab-case")]
+pub enum Body {
+    /// `mass`, `inertia` and `com_distance` directly.
+    MassProperties,
+    /// A shape whose mass properties parry2d computed.
+    Shape(Shape),
+}
+
+/// Where the numerical solvers start.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "from", rename_all = "kebab-case")]
+pub enum Initial {
+    /// This state at t = 0.
+    State { state: State },
+    /// The exact periodic orbit, found by Newton shooting.
+    Periodic,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, InputError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+            file: file.clone(),
+            source,
+        })?;
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        Scenario::parse(&text, &file, stem.as_deref())
+    }
+
+    /// The embedded default scenario.
+    pub fn embedded_default() -> Scenario {
+        Scenario::parse(DEFAULT_SCENARIO, DEFAULT_SOURCE, Some("paper-h200"))
+            .expect("the embedded default scenario is valid (a test checks it)")
+    }
+
+    /// Parses and validates scenario text. `source` names it in messages; `stem` is the
+    /// default name when the file sets none.
+    pub fn parse(text: &str, source: &str, stem: Option<&str>) -> Result<Scenario, InputError> {
+        let deserializer = toml::Deserializer::parse(text).map_err(|e| InputError::Schema {
+            file: source.to_string(),
+            key: String::new(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let raw: raw::RawScenario =
+            serde_path_to_error::deserialize(deserializer).map_err(|e| {
+                let path = e.path().to_string();
+                let key = if path == "." || path.is_empty() {
+                    String::new()
+                } else {
+                    format!("in `{path}`: ")
+                };
+                InputError::Schema {
+                    file: source.to_string(),
+                    key,
+                    message: e.into_inner().to_string().trim_end().to_string(),
+                }
+            })?;
+        validate::validate(raw, source, stem)
+    }
+
+    /// The spec of solver `id`, if this scenario configures it.
+    pub fn find_solver(&self, id: &str) -> Option<&SolverSpec> {
+        self.solvers.iter().find(|s| s.id() == id)
+    }
+}

@@ -1,0 +1,39 @@
+//! The `reference` solver: DOP853 on the exact equations at tight tolerances, output exactly at
+//! the sample times. It always runs; every other solver is measured against it.
+
+use super::system::ExactSystem;
+use super::{Cost, Problem, Solver, Tolerances, Trajectory, diagnostic_columns, dop853};
+use crate::error::SolveError;
+
+pub struct Reference {
+    pub tol: Tolerances,
+}
+
+impl Solver for Reference {
+    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+        let system = ExactSystem {
+            params: problem.params,
+        };
+        let t = problem.grid.times();
+        let x0 = problem.initial;
+        let dense = dop853::solve(&system, 0.0, [x0[0], x0[1], x0[2], x0[3], 0.0], &t, self.tol)
+            .map_err(|f| SolveError::Failed {
+                solver: "reference".into(),
+                t_s: f.t_s,
+                message: f.message,
+            })?;
+        let states: Vec<_> = dense.states.iter().map(|y| [y[0], y[1], y[2], y[3]]).collect();
+        let work: Vec<f64> = dense.states.iter().map(|y| y[4]).collect();
+        let columns = diagnostic_columns(problem.params, &t, &states, &work);
+        Ok(Trajectory {
+            t,
+            states,
+            columns,
+            cost: Cost {
+                wall_s: 0.0,
+                steps: dense.steps,
+                rhs_evals: dense.rhs_evals,
+            },
+        })
+    }
+}
