@@ -1,0 +1,121 @@
+//! The integrators against a closed form: a forced harmonic oscillator
+//! x'' + w0^2 x = F cos(W t), whose exact solution is
+//! x = A cos w0 t + B sin w0 t + F/(w0^2 - W^2) cos W t. It is time dependent, so it catches
+//! wrong stage nodes (the defect that disqualified `ode_solvers`' DOP853), and it is where the
+//! reference earns its role as the yardstick.
+
+use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+
+use solidpend::solvers::system::OdeSystem;
+use solidpend::solvers::{TimeGrid, Tolerances, dop853, rk4};
+
+struct Forced {
+    w0: f64,
+    f: f64,
+    w: f64,
+}
+
+impl OdeSystem<2> for Forced {
+    fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -self.w0 * self.w0 * y[0] + self.f * (self.w * t).cos()]
+    }
+}
+
+impl Forced {
+    fn exact(&self, t: f64, x0: f64, v0: f64) -> [f64; 2] {
+        let c = self.f / (self.w0 * self.w0 - self.w * self.w);
+        let a = x0 - c;
+        let b = v0 / self.w0;
+        let (s0, c0) = (self.w0 * t).sin_cos();
+        let (s, cw) = (self.w * t).sin_cos();
+        [
+            a * c0 + b * s0 + c * cw,
+            self.w0 * (-a * s0 + b * c0) - c * self.w * s,
+        ]
+    }
+}
+
+const SYSTEM: Forced = Forced {
+    w0: 2.0,
+    f: 1.5,
+    w: 0.7,
+};
+
+/// The brief's bar for trusting the reference as the yardstick.
+const REFERENCE_TOL: f64 = 1e-10;
+
+#[test]
+fn dop853_reaches_1e_10_on_the_forced_oscillator() {
+    let t_eval: Vec<f64> = (0..=400).map(|k| k as f64 * 0.1).collect();
+    let tol = Tolerances {
+        rtol: 1e-12,
+        atol: 1e-14,
+    };
+    let out = dop853::solve(&SYSTEM, 0.0, [0.3, -0.2], &t_eval, tol).unwrap();
+    let worst = t_eval
+        .iter()
+        .zip(&out.states)
+        .map(|(&t, y)| {
+            let e = SYSTEM.exact(t, 0.3, -0.2);
+            (y[0] - e[0]).abs().max((y[1] - e[1]).abs())
+        })
+        .fold(0.0, f64::max);
+    eprintln!("DOP853 max error over 40 s (at 401 samples): {worst:.3e}");
+    assert!(worst < REFERENCE_TOL, "DOP853 error {worst:e} >= {REFERENCE_TOL:e}");
+    // A meaningful test must also be able to fail: looser tolerances must show a larger error.
+    let loose = dop853::solve(&SYSTEM, 0.0, [0.3, -0.2], &t_eval, Tolerances { rtol: 1e-5, atol: 1e-7 }).unwrap();
+    let e = SYSTEM.exact(40.0, 0.3, -0.2);
+    assert!((loose.states[400][0] - e[0]).abs() > worst);
+}
+
+#[test]
+fn rk4_has_observed_order_four_on_the_forced_oscillator() {
+    // Errors at t = 20 s for dt = 0.04, 0.02, 0.01: ratios of 16 mean order 4.
+    let errors: Vec<f64> = [0.04, 0.02, 0.01]
+        .iter()
+        .map(|&dt| {
+            let grid = TimeGrid {
+                sample_s: 20.0,
+                n_intervals: 1,
+            };
+            let (ys, _) = rk4::integrate(&SYSTEM, [0.3, -0.2], grid, dt);
+            (ys[1][0] - SYSTEM.exact(20.0, 0.3, -0.2)[0]).abs()
+        })
+        .collect();
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        eprintln!("RK4 forced oscillator: {:.3e} -> {:.3e}, order {order:.3}", pair[0], pair[1]);
+        // Order 4 up to the O(dt) correction of the leading error term at these step sizes.
+        assert!((order - 4.0).abs() < 0.1, "observed order {order}");
+    }
+}
+
+impl ODE<f64, [f64; 2]> for Forced {
+    fn diff(&self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+        *dydt = self.rhs(t, y);
+    }
+}
+
+/// Regression guard on a defect of `differential-equations` 0.7.0: its DOP853 dense output
+/// nests the 7th-order `conpar` terms with s and 1 - s swapped, so interpolated values are
+/// about 5th order (8e-9 at rtol 1e-12) while the step ends are good to 1e-12. solidpend
+/// therefore never interpolates (`solvers::dop853::solve` steps to every sample). This test
+/// documents the current behaviour: when an upgrade fixes the interpolant it fails, and the
+/// workaround can go.
+#[test]
+fn differential_equations_0_7_dense_output_is_degraded() {
+    let method = || ExplicitRungeKutta::dop853().rtol(1e-12).atol(1e-14);
+    let t_eval: Vec<f64> = (0..=400).map(|k| k as f64 * 0.1).collect();
+    let error_at = |t: &[f64], y: &[[f64; 2]]| {
+        t.iter()
+            .zip(y)
+            .map(|(&t, y)| (y[0] - SYSTEM.exact(t, 0.3, -0.2)[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    let dense = IVP::ode(&SYSTEM, 0.0, 40.0, [0.3, -0.2]).t_eval(&t_eval).method(method()).solve().unwrap();
+    let steps = IVP::ode(&SYSTEM, 0.0, 40.0, [0.3, -0.2]).method(method()).solve().unwrap();
+    let (dense_err, step_err) = (error_at(&dense.t, &dense.y), error_at(&steps.t, &steps.y));
+    eprintln!("DOP853 0.7.0: interpolated error {dense_err:.2e}, step-end error {step_err:.2e}");
+    assert!(step_err < REFERENCE_TOL);
+    assert!(dense_err > 1e3 * step_err, "the dense output now matches the steps: drop the workaround");
+}
