@@ -18,7 +18,11 @@ use solidpend::scenario::{Initial, Scenario};
 use solidpend::warnings;
 
 #[derive(Parser)]
-#[command(name = "solidpend", version, about = "Cross-validate the large-parameter solid pendulum model against independent solvers")]
+#[command(
+    name = "solidpend",
+    version,
+    about = "Cross-validate the large-parameter solid pendulum model against independent solvers"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -162,7 +166,10 @@ fn run_command(
                     })
                 })
                 .collect();
-            println!("{}", serde_json::to_string_pretty(&all).expect("serializable"));
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&all).expect("serializable")
+            );
         }
     }
     Ok(())
@@ -208,7 +215,12 @@ fn run_text(outcome: &Outcome, dir: &std::path::Path) -> String {
     for r in &outcome.runs {
         let c = r.trajectory.cost;
         let errs = match &r.error {
-            Some(e) => e.0.iter().map(|d| format!("{:>11.3e}", d.max_abs)).collect::<Vec<_>>().join(" "),
+            Some(e) => {
+                e.0.iter()
+                    .map(|d| format!("{:>11.3e}", d.max_abs))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }
             None => format!("{:>47}", "(the yardstick)"),
         };
         let _ = writeln!(
@@ -249,7 +261,13 @@ fn explain(sc: &Scenario, format: Format) -> String {
         "inputs: g = {} m/s^2, l = {} m, h = {} m, m = {} kg, J = {} kg m^2, a = {} m, b = {} m, w = {} rad/s",
         p.g, p.l, p.h, p.m, p.j, p.a, p.b, p.omega
     );
-    let _ = writeln!(s, "forcing period 2 pi/w = {:.6} s; {} samples every {} s", p.period(), sc.time.n_intervals + 1, sc.time.sample_s);
+    let _ = writeln!(
+        s,
+        "forcing period 2 pi/w = {:.6} s; {} samples every {} s",
+        p.period(),
+        sc.time.n_intervals + 1,
+        sc.time.sample_s
+    );
     let _ = writeln!(s, "groups:");
     let rows = [
         ("eps = h/l", gr.eps),
@@ -263,7 +281,11 @@ fn explain(sc: &Scenario, format: Format) -> String {
     for (k, v) in rows {
         let _ = writeln!(s, "  {k:<34} {v:.6e}");
     }
-    let _ = writeln!(s, "modes (units of w): nu_slow = {:.6}, nu_fast = {:.6}", gr.nu_slow, gr.nu_fast);
+    let _ = writeln!(
+        s,
+        "modes (units of w): nu_slow = {:.6}, nu_fast = {:.6}",
+        gr.nu_slow, gr.nu_fast
+    );
     let _ = writeln!(
         s,
         "resonance distances: D1 = {:.6e}, D2 = {:.6e}, D3 = {:.6e}",

@@ -28,6 +28,9 @@ pub const SHOOTING_TOL: Tolerances = Tolerances {
 /// weakest parametric instability worth a user's attention.
 pub const STABILITY_TOL: f64 = 1e-6;
 const MAX_ITERATIONS: usize = 30;
+/// One period of a bounded orbit takes about 25 DOP853 steps at SHOOTING_TOL on the paper
+/// scenarios; a trial state that needs 10^5 is a runaway and Newton gives up on it.
+const MAX_SHOOTING_STEPS: usize = 100_000;
 
 /// Whether small perturbations of the orbit stay bounded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -83,7 +86,10 @@ pub fn find(p: &Params, gr: &Groups) -> Result<PeriodicOrbit, NoOrbit> {
         last_residual = residual;
         let jac = monodromy - Matrix4::identity();
         let dx = jac.lu().solve(&(-g)).ok_or_else(|| {
-            no_orbit(gr, "the shooting Jacobian M - I is singular (a free mode is 2 pi-periodic)")
+            no_orbit(
+                gr,
+                "the shooting Jacobian M - I is singular (a free mode is 2 pi-periodic)",
+            )
         })?;
         x += dx;
         if !x.iter().all(|v| v.is_finite()) {
@@ -111,8 +117,15 @@ pub fn flow_with_monodromy(
     for j in 0..4 {
         y0[4 + 5 * j] = 1.0; // identity, column-major: column j at 4 + 4j, entry j
     }
-    let dense = dop853::solve(&Variational { params: p }, 0.0, y0, &[duration], SHOOTING_TOL)
-        .map_err(|f| format!("at t = {} s: {}", f.t_s, f.message))?;
+    let dense = dop853::solve(
+        &Variational { params: p },
+        0.0,
+        y0,
+        &[duration],
+        SHOOTING_TOL,
+        MAX_SHOOTING_STEPS,
+    )
+    .map_err(|f| format!("at t = {} s: {}", f.t_s, f.message))?;
     let y = dense.states[0];
     let end = [y[0], y[1], y[2], y[3]];
     let monodromy = Matrix4::from_column_slice(&y[4..]);

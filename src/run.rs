@@ -79,7 +79,10 @@ pub fn prepare(scenario: Scenario, selection: Option<&[String]>) -> Result<Prepa
     })
 }
 
-fn select(scenario: &Scenario, selection: Option<&[String]>) -> Result<Vec<SolverSpec>, InputError> {
+fn select(
+    scenario: &Scenario,
+    selection: Option<&[String]>,
+) -> Result<Vec<SolverSpec>, InputError> {
     let Some(ids) = selection else {
         return Ok(scenario.solvers.clone());
     };
@@ -123,7 +126,9 @@ pub fn execute(prepared: Prepared, on_solver: &mut dyn FnMut(&str)) -> Result<Ou
     for spec in &prepared.specs {
         on_solver(spec.id());
         let trajectory = solvers::run(spec, &problem)?;
-        let error = runs.first().map(|r| compare::against(&r.trajectory, &trajectory));
+        let error = runs
+            .first()
+            .map(|r| compare::against(&r.trajectory, &trajectory));
         runs.push(SolverRun {
             spec: *spec,
             first_slack_s: warnings::first_slack_time(&trajectory),

@@ -45,17 +45,19 @@ pub fn accelerations(p: &Params, gr: &Groups, t: f64, x: &State) -> [f64; 2] {
     // Row 1: (1 + e) Theta'' - e^3 q Phi'' = r1.
     let a11 = 1.0 + e;
     let a12 = -e3 * q;
-    let r1 = -omega_n2 * th + delta * stau
-        - e * th * sigma * ctau
-        - 0.5 * e2 * th * th * delta * stau
-        + e3 * (-ph_p * ph_p * th + ph_p * ph_p * ph + th * th * th * sigma * ctau / 6.0);
+    let r1 =
+        -omega_n2 * th + delta * stau - e * th * sigma * ctau - 0.5 * e2 * th * th * delta * stau
+            + e3 * (-ph_p * ph_p * th + ph_p * ph_p * ph + th * th * th * sigma * ctau / 6.0);
     // Row 2: (e gamma - e^3 gamma q) Theta'' + Phi'' = r2.
     let a21 = e * gamma - e3 * gamma * q;
     let a22 = 1.0;
     let r2 = -big_omega2 * ph
         + e * gamma * delta * stau
         + e3 * gamma
-            * (th_p * th_p * th - th_p * th_p * ph - 0.5 * delta * ph * ph * stau - sigma * ph * ctau);
+            * (th_p * th_p * th
+                - th_p * th_p * ph
+                - 0.5 * delta * ph * ph * stau
+                - sigma * ph * ctau);
 
     let det = a11 * a22 - a12 * a21;
     let th_pp = (r1 * a22 - a12 * r2) / det;

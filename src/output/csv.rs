@@ -11,7 +11,8 @@ pub fn render(trajectory: &Trajectory) -> Vec<u8> {
     let mut header = vec!["t"];
     header.extend(QUANTITIES);
     header.extend(trajectory.columns.iter().map(|c| c.name));
-    w.write_record(&header).expect("writing to memory cannot fail");
+    w.write_record(&header)
+        .expect("writing to memory cannot fail");
     let mut row: Vec<String> = Vec::with_capacity(header.len());
     for (k, (t, x)) in trajectory.t.iter().zip(&trajectory.states).enumerate() {
         row.clear();

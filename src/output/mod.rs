@@ -24,7 +24,11 @@ pub fn render(outcome: &Outcome) -> Vec<(String, Vec<u8>)> {
 }
 
 /// Writes `files` as the folder `out_dir/name`, replacing any previous one atomically.
-pub fn write_scenario(out_dir: &Path, name: &str, files: &[(String, Vec<u8>)]) -> Result<PathBuf, OutputError> {
+pub fn write_scenario(
+    out_dir: &Path,
+    name: &str,
+    files: &[(String, Vec<u8>)],
+) -> Result<PathBuf, OutputError> {
     let err = |path: &Path| {
         let path = path.display().to_string();
         move |source| OutputError { path, source }

@@ -10,10 +10,16 @@ use serde::Serialize;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum ShapeKind {
-    Ball { radius: f64 },
-    Cuboid { half_extents: [f64; 2] },
+    Ball {
+        radius: f64,
+    },
+    Cuboid {
+        half_extents: [f64; 2],
+    },
     /// A convex polygon, vertices counter-clockwise.
-    Polygon { points: Vec<[f64; 2]> },
+    Polygon {
+        points: Vec<[f64; 2]>,
+    },
 }
 
 /// A validated shape with its computed mass properties.
@@ -38,12 +44,12 @@ impl Shape {
     pub fn new(kind: ShapeKind, density: f64, attach: [f64; 2]) -> Shape {
         let props = match &kind {
             ShapeKind::Ball { radius } => MassProperties::from_ball(density, *radius),
-            ShapeKind::Cuboid { half_extents } => MassProperties::from_cuboid(
-                density,
-                Vector::new(half_extents[0], half_extents[1]),
-            ),
+            ShapeKind::Cuboid { half_extents } => {
+                MassProperties::from_cuboid(density, Vector::new(half_extents[0], half_extents[1]))
+            }
             ShapeKind::Polygon { points } => {
-                let vertices: Vec<Vector> = points.iter().map(|p| Vector::new(p[0], p[1])).collect();
+                let vertices: Vec<Vector> =
+                    points.iter().map(|p| Vector::new(p[0], p[1])).collect();
                 MassProperties::from_convex_polygon(density, &vertices)
             }
         };

@@ -98,7 +98,11 @@ pub(super) fn validate(
     let duration = c.positive("time.duration", raw.time.duration)?;
     let sample = c.positive("time.sample", raw.time.sample)?;
     if sample > duration {
-        return Err(c.invalid("time.sample", sample, format!("must be <= time.duration = {duration}")));
+        return Err(c.invalid(
+            "time.sample",
+            sample,
+            format!("must be <= time.duration = {duration}"),
+        ));
     }
     let n_intervals = c.whole_ratio(duration, sample).ok_or_else(|| {
         c.invalid(
@@ -253,7 +257,8 @@ fn shape_kind(
             Ok(())
         }
     };
-    let required = |key: &str| c.invalid(key, "(missing)", format!("is required by kind = {kind:?}"));
+    let required =
+        |key: &str| c.invalid(key, "(missing)", format!("is required by kind = {kind:?}"));
     match kind {
         "ball" => {
             unused("body.shape.half_extents", half_extents.is_some())?;
@@ -344,7 +349,11 @@ fn initial(c: &Check, raw: Option<RawInitial>) -> Result<Initial, InputError> {
     }
 }
 
-fn solvers(c: &Check, raw: Option<RawSolvers>, time: TimeGrid) -> Result<Vec<SolverSpec>, InputError> {
+fn solvers(
+    c: &Check,
+    raw: Option<RawSolvers>,
+    time: TimeGrid,
+) -> Result<Vec<SolverSpec>, InputError> {
     let raw = raw.unwrap_or(RawSolvers {
         reference: None,
         rk4: None,

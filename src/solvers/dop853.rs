@@ -5,6 +5,8 @@
 //! The crate is trusted as the yardstick only because a test shows it reaching 1e-10 on a
 //! time-dependent problem with a closed-form solution (a forced harmonic oscillator).
 
+use std::cell::Cell;
+
 use differential_equations::prelude::*;
 
 use super::Tolerances;
@@ -33,12 +35,36 @@ impl<const N: usize, S: OdeSystem<N>> ODE<f64, [f64; N]> for Adapter<'_, S> {
     }
 }
 
-/// The step budget: far beyond what any valid scenario needs (10^9 RK4 steps is the input
-/// limit), so that exhausting it means the problem, not the budget, is at fault.
-const MAX_STEPS: usize = 1_000_000_000;
+/// Keeps only the latest state of an interval and the widest step taken, so that a long
+/// interval costs no memory per step.
+struct EndPoint<'a, const N: usize> {
+    last: &'a Cell<[f64; N]>,
+    widest_step: &'a Cell<f64>,
+}
+
+impl<const N: usize> Solout<f64, [f64; N]> for EndPoint<'_, N> {
+    fn solout<I>(
+        &mut self,
+        t_curr: f64,
+        t_prev: f64,
+        y_curr: &[f64; N],
+        _y_prev: &[f64; N],
+        _interpolator: &mut I,
+        _solution: &mut Solution<f64, [f64; N]>,
+    ) -> ControlFlag<f64, [f64; N]>
+    where
+        I: Interpolation<f64, [f64; N]> + ?Sized,
+    {
+        self.widest_step
+            .set(self.widest_step.get().max(t_curr - t_prev));
+        self.last.set(*y_curr);
+        ControlFlag::Continue
+    }
+}
 
 /// Integrates `system` from `y0` at `t0` to each of `t_eval` (increasing, all > t0 or equal to
-/// it) in turn and returns the states at exactly those times.
+/// it) in turn and returns the states at exactly those times. An interval that needs more than
+/// `max_steps_per_interval` steps fails: the solution is running away, not the budget short.
 ///
 /// Each interval is integrated to its end point, so every output is a step end, never an
 /// interpolated value: the dense output of `differential-equations` 0.7.0's DOP853 is defective
@@ -51,6 +77,7 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
     y0: [f64; N],
     t_eval: &[f64],
     tol: Tolerances,
+    max_steps_per_interval: usize,
 ) -> Result<Dense<N>, Failure> {
     let adapter = Adapter(system);
     let mut states = Vec::with_capacity(t_eval.len());
@@ -62,27 +89,30 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
             let mut method = ExplicitRungeKutta::dop853()
                 .rtol(tol.rtol)
                 .atol(tol.atol)
-                .max_steps(MAX_STEPS);
+                .max_steps(max_steps_per_interval);
             if let Some(h) = h {
                 method = method.h0(h.min(t_next - t));
             }
-            let solution = IVP::ode(&adapter, t, t_next, y)
+            let widest_step = Cell::new(0.0);
+            let last = Cell::new(y);
+            let end = EndPoint {
+                last: &last,
+                widest_step: &widest_step,
+            };
+            let solution: Solution<f64, [f64; N]> = IVP::ode(&adapter, t, t_next, y)
                 .method(method)
+                .solout(end)
                 .solve()
                 .map_err(|e| Failure {
                     t_s: failure_time(&e).unwrap_or(t),
-                    message: format!("{e:?}"),
+                    message: describe(&e, max_steps_per_interval),
                 })?;
             steps += solution.steps.total() as u64;
             rhs_evals += solution.evals.function as u64;
             // The widest step of the interval is the controller's current choice (the last
             // one is usually cut short to land on t_next).
-            h = solution
-                .t
-                .windows(2)
-                .map(|w| w[1] - w[0])
-                .reduce(f64::max);
-            y = *solution.y.last().expect("a solution holds its end point");
+            h = Some(widest_step.get());
+            y = last.get();
             t = t_next;
         }
         states.push(y);
@@ -92,6 +122,17 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
         steps,
         rhs_evals,
     })
+}
+
+fn describe<const N: usize>(e: &Error<f64, [f64; N]>, max_steps: usize) -> String {
+    match e {
+        Error::MaxSteps { .. } => format!(
+            "DOP853 needed more than {max_steps} steps for one interval: the solution is running away"
+        ),
+        Error::StepSize { .. } => "DOP853's step size underflowed".to_string(),
+        Error::Stiffness { .. } => "DOP853 detected stiffness".to_string(),
+        other => format!("{other:?}"),
+    }
 }
 
 fn failure_time<const N: usize>(e: &Error<f64, [f64; N]>) -> Option<f64> {

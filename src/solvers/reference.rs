@@ -5,6 +5,10 @@ use super::system::ExactSystem;
 use super::{Cost, Problem, Solver, Tolerances, Trajectory, diagnostic_columns, dop853};
 use crate::error::SolveError;
 
+/// A sample interval that needs more steps than this is a runaway solution (a smooth valid
+/// scenario takes a few steps per sample even at rtol 1e-14).
+const MAX_STEPS_PER_SAMPLE: usize = 1_000_000;
+
 pub struct Reference {
     pub tol: Tolerances,
 }
@@ -16,13 +20,24 @@ impl Solver for Reference {
         };
         let t = problem.grid.times();
         let x0 = problem.initial;
-        let dense = dop853::solve(&system, 0.0, [x0[0], x0[1], x0[2], x0[3], 0.0], &t, self.tol)
-            .map_err(|f| SolveError::Failed {
-                solver: "reference".into(),
-                t_s: f.t_s,
-                message: f.message,
-            })?;
-        let states: Vec<_> = dense.states.iter().map(|y| [y[0], y[1], y[2], y[3]]).collect();
+        let dense = dop853::solve(
+            &system,
+            0.0,
+            [x0[0], x0[1], x0[2], x0[3], 0.0],
+            &t,
+            self.tol,
+            MAX_STEPS_PER_SAMPLE,
+        )
+        .map_err(|f| SolveError::Failed {
+            solver: "reference".into(),
+            t_s: f.t_s,
+            message: f.message,
+        })?;
+        let states: Vec<_> = dense
+            .states
+            .iter()
+            .map(|y| [y[0], y[1], y[2], y[3]])
+            .collect();
         let work: Vec<f64> = dense.states.iter().map(|y| y[4]).collect();
         let columns = diagnostic_columns(problem.params, &t, &states, &work);
         Ok(Trajectory {

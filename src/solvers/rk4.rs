@@ -22,7 +22,12 @@ impl Solver for Rk4 {
 
 /// One classical RK4 step of size `dt` from (t, y).
 #[inline]
-pub fn step<S: OdeSystem<N>, const N: usize>(system: &S, t: f64, y: &[f64; N], dt: f64) -> [f64; N] {
+pub fn step<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    t: f64,
+    y: &[f64; N],
+    dt: f64,
+) -> [f64; N] {
     let k1 = system.rhs(t, y);
     let k2 = system.rhs(t + 0.5 * dt, &axpy(y, 0.5 * dt, &k1));
     let k3 = system.rhs(t + 0.5 * dt, &axpy(y, 0.5 * dt, &k2));

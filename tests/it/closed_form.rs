@@ -17,7 +17,10 @@ struct Forced {
 
 impl OdeSystem<2> for Forced {
     fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
-        [y[1], -self.w0 * self.w0 * y[0] + self.f * (self.w * t).cos()]
+        [
+            y[1],
+            -self.w0 * self.w0 * y[0] + self.f * (self.w * t).cos(),
+        ]
     }
 }
 
@@ -51,7 +54,7 @@ fn dop853_reaches_1e_10_on_the_forced_oscillator() {
         rtol: 1e-12,
         atol: 1e-14,
     };
-    let out = dop853::solve(&SYSTEM, 0.0, [0.3, -0.2], &t_eval, tol).unwrap();
+    let out = dop853::solve(&SYSTEM, 0.0, [0.3, -0.2], &t_eval, tol, 100_000).unwrap();
     let worst = t_eval
         .iter()
         .zip(&out.states)
@@ -61,9 +64,23 @@ fn dop853_reaches_1e_10_on_the_forced_oscillator() {
         })
         .fold(0.0, f64::max);
     eprintln!("DOP853 max error over 40 s (at 401 samples): {worst:.3e}");
-    assert!(worst < REFERENCE_TOL, "DOP853 error {worst:e} >= {REFERENCE_TOL:e}");
+    assert!(
+        worst < REFERENCE_TOL,
+        "DOP853 error {worst:e} >= {REFERENCE_TOL:e}"
+    );
     // A meaningful test must also be able to fail: looser tolerances must show a larger error.
-    let loose = dop853::solve(&SYSTEM, 0.0, [0.3, -0.2], &t_eval, Tolerances { rtol: 1e-5, atol: 1e-7 }).unwrap();
+    let loose = dop853::solve(
+        &SYSTEM,
+        0.0,
+        [0.3, -0.2],
+        &t_eval,
+        Tolerances {
+            rtol: 1e-5,
+            atol: 1e-7,
+        },
+        100_000,
+    )
+    .unwrap();
     let e = SYSTEM.exact(40.0, 0.3, -0.2);
     assert!((loose.states[400][0] - e[0]).abs() > worst);
 }
@@ -84,7 +101,10 @@ fn rk4_has_observed_order_four_on_the_forced_oscillator() {
         .collect();
     for pair in errors.windows(2) {
         let order = (pair[0] / pair[1]).log2();
-        eprintln!("RK4 forced oscillator: {:.3e} -> {:.3e}, order {order:.3}", pair[0], pair[1]);
+        eprintln!(
+            "RK4 forced oscillator: {:.3e} -> {:.3e}, order {order:.3}",
+            pair[0], pair[1]
+        );
         // Order 4 up to the O(dt) correction of the leading error term at these step sizes.
         assert!((order - 4.0).abs() < 0.1, "observed order {order}");
     }
@@ -112,10 +132,20 @@ fn differential_equations_0_7_dense_output_is_degraded() {
             .map(|(&t, y)| (y[0] - SYSTEM.exact(t, 0.3, -0.2)[0]).abs())
             .fold(0.0, f64::max)
     };
-    let dense = IVP::ode(&SYSTEM, 0.0, 40.0, [0.3, -0.2]).t_eval(&t_eval).method(method()).solve().unwrap();
-    let steps = IVP::ode(&SYSTEM, 0.0, 40.0, [0.3, -0.2]).method(method()).solve().unwrap();
+    let dense = IVP::ode(&SYSTEM, 0.0, 40.0, [0.3, -0.2])
+        .t_eval(&t_eval)
+        .method(method())
+        .solve()
+        .unwrap();
+    let steps = IVP::ode(&SYSTEM, 0.0, 40.0, [0.3, -0.2])
+        .method(method())
+        .solve()
+        .unwrap();
     let (dense_err, step_err) = (error_at(&dense.t, &dense.y), error_at(&steps.t, &steps.y));
     eprintln!("DOP853 0.7.0: interpolated error {dense_err:.2e}, step-end error {step_err:.2e}");
     assert!(step_err < REFERENCE_TOL);
-    assert!(dense_err > 1e3 * step_err, "the dense output now matches the steps: drop the workaround");
+    assert!(
+        dense_err > 1e3 * step_err,
+        "the dense output now matches the steps: drop the workaround"
+    );
 }

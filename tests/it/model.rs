@@ -27,8 +27,14 @@ fn dimensional_and_dimensionless_equations_agree() {
         let xt = [x[0], x[1], x[2] / w, x[3] / w];
         let [thpp, phpp] = equations::accelerations_dimensionless(&gr, w * t, &xt);
         let scale = thdd.abs().max(phdd.abs()).max(1.0);
-        assert!((thdd - w * w * thpp).abs() <= POINTWISE_TOL * scale, "theta'' at t = {t}");
-        assert!((phdd - w * w * phpp).abs() <= POINTWISE_TOL * scale, "phi'' at t = {t}");
+        assert!(
+            (thdd - w * w * thpp).abs() <= POINTWISE_TOL * scale,
+            "theta'' at t = {t}"
+        );
+        assert!(
+            (phdd - w * w * phpp).abs() <= POINTWISE_TOL * scale,
+            "phi'' at t = {t}"
+        );
     }
 }
 
@@ -45,7 +51,10 @@ fn tension_balances_the_body_moment() {
         let tension = diagnostics::tension(&p, t, &x);
         let moment = p.j * phdd / (p.h * s);
         // The tension sums terms of size m g and m l theta'^2; 1e-11 of them is rounding.
-        assert!((tension - moment).abs() <= 1e-11 * (p.m * p.g + tension.abs()), "t = {t}: {tension} vs {moment}");
+        assert!(
+            (tension - moment).abs() <= 1e-11 * (p.m * p.g + tension.abs()),
+            "t = {t}: {tension} vs {moment}"
+        );
     }
 }
 
@@ -54,7 +63,11 @@ fn tension_is_m_g_at_rest() {
     let mut p = moderate();
     p.a = 0.0;
     p.b = 0.0;
-    assert_relative_eq!(diagnostics::tension(&p, 0.3, &[0.0; 4]), p.m * p.g, max_relative = 1e-15);
+    assert_relative_eq!(
+        diagnostics::tension(&p, 0.3, &[0.0; 4]),
+        p.m * p.g,
+        max_relative = 1e-15
+    );
 }
 
 #[test]
@@ -64,18 +77,24 @@ fn energy_minus_work_stays_constant_with_a_moving_anchor() {
     let prepared = run::prepare(shipped("moderate"), Some(&["reference".into()])).unwrap();
     let outcome = run::execute(prepared, &mut |_| {}).unwrap();
     let reference = &outcome.runs[0].trajectory;
-    let residual = reference.columns.iter().find(|c| c.name == "energy_residual").unwrap();
+    let residual = reference
+        .columns
+        .iter()
+        .find(|c| c.name == "energy_residual")
+        .unwrap();
     let p = moderate();
     let energy_scale = p.m * p.g * (p.l + p.h);
     let worst = residual.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     // Also show the anchor really does work, so the balance is not trivially zero.
     let work_done = (0..reference.t.len())
         .map(|k| diagnostics::energy(&p, reference.t[k], &reference.states[k]))
-        .fold(0.0_f64, |m, e| m.max((e - diagnostics::energy(&p, 0.0, &reference.states[0])).abs()));
+        .fold(0.0_f64, |m, e| {
+            m.max((e - diagnostics::energy(&p, 0.0, &reference.states[0])).abs())
+        });
     eprintln!("energy-work residual {worst:.3e} J; energy excursion {work_done:.3e} J");
     assert!(work_done > 1e-3 * energy_scale);
-    // Measured 4e-11 J at rtol 1e-12 (about 1e-12 of the energy scale); 1e-9 relative is 25x.
-    assert!(worst < 1e-9 * energy_scale, "residual {worst:e} J");
+    // Measured 3.9e-13 J at rtol 1e-12 against a 59 J energy scale; the bound is 15x that.
+    assert!(worst < 1e-13 * energy_scale, "residual {worst:e} J");
 }
 
 /// The table of `model.md`: (h, Omega, nu_slow, nu_fast), printed to 4 significant digits.
@@ -99,15 +118,26 @@ fn groups_match_model_md() {
         assert_relative_eq!(gr.gamma, gr.mu / (gr.eps * gr.eps), max_relative = 1e-12);
         // model.md rounds omega_n^2 = 9.81/0.7004^2 = 19.9976 to 20.
         assert!((gr.omega_n2 - 20.0).abs() < 0.005);
-        for (ours, printed) in [(gr.big_omega(), big_omega), (gr.nu_slow, nu_slow), (gr.nu_fast, nu_fast)] {
-            assert!((ours - printed).abs() <= four_digit_tol(printed), "h = {h}: {ours} vs {printed}");
+        for (ours, printed) in [
+            (gr.big_omega(), big_omega),
+            (gr.nu_slow, nu_slow),
+            (gr.nu_fast, nu_fast),
+        ] {
+            assert!(
+                (ours - printed).abs() <= four_digit_tol(printed),
+                "h = {h}: {ours} vs {printed}"
+            );
         }
     }
 }
 
 #[test]
 fn mode_frequencies_are_roots_of_the_resonance_polynomial_and_linear_eigenvalues() {
-    for p in [moderate(), shipped("paper-h50").params, shipped("plate-shape").params] {
+    for p in [
+        moderate(),
+        shipped("paper-h50").params,
+        shipped("plate-shape").params,
+    ] {
         let gr = Groups::new(&p);
         for nu in gr.modes() {
             let d = resonance_distance(gr.omega_n2, gr.big_omega2, gr.mu, nu);
@@ -142,20 +172,30 @@ fn paper_ode_satisfies_its_printed_uncollected_form() {
         let tau = w * t;
         let (d, s, g) = (gr.delta, gr.sigma, gr.gamma);
         let lhs1 = thpp + gr.omega_n2 * th;
-        let rhs1 = d * tau.sin() - e * (thpp + th * s * tau.cos()) - e * e / 2.0 * th * th * d * tau.sin()
+        let rhs1 = d * tau.sin()
+            - e * (thpp + th * s * tau.cos())
+            - e * e / 2.0 * th * th * d * tau.sin()
             + e.powi(3)
-                * (phpp * th * th / 2.0 + phpp * ph * ph / 2.0 - th * ph * phpp - php * php * th + php * php * ph
+                * (phpp * th * th / 2.0 + phpp * ph * ph / 2.0 - th * ph * phpp - php * php * th
+                    + php * php * ph
                     + th.powi(3) * s * tau.cos() / 6.0);
         let lhs2 = phpp + gr.big_omega2 * ph;
         let rhs2 = e * g * (-thpp + d * tau.sin())
             + e.powi(3)
                 * g
-                * (thpp * th * th / 2.0 + thpp * ph * ph / 2.0 - thpp * th * ph + thp * thp * th - thp * thp * ph
+                * (thpp * th * th / 2.0 + thpp * ph * ph / 2.0 - thpp * th * ph + thp * thp * th
+                    - thp * thp * ph
                     - d / 2.0 * ph * ph * tau.sin()
                     - s * ph * tau.cos());
         let scale = lhs1.abs().max(d).max(1e-300);
-        assert!((lhs1 - rhs1).abs() <= POINTWISE_TOL * scale, "(13) at t = {t}");
-        assert!((lhs2 - rhs2).abs() <= POINTWISE_TOL * lhs2.abs().max(scale), "(14) at t = {t}");
+        assert!(
+            (lhs1 - rhs1).abs() <= POINTWISE_TOL * scale,
+            "(13) at t = {t}"
+        );
+        assert!(
+            (lhs2 - rhs2).abs() <= POINTWISE_TOL * lhs2.abs().max(scale),
+            "(14) at t = {t}"
+        );
     }
 }
 
@@ -163,13 +203,17 @@ fn body_of(shape: &str) -> Params {
     let text = format!(
         "[string]\nlength = 1.0\n[body.shape]\n{shape}\n[anchor]\na = 0.0\nb = 0.0\nomega = 1.0\n[time]\nduration = 1.0\nsample = 0.5\n"
     );
-    Scenario::parse(&text, "test.toml", Some("test")).unwrap_or_else(|e| panic!("{e}")).params
+    Scenario::parse(&text, "test.toml", Some("test"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .params
 }
 
 #[test]
 fn shapes_get_closed_form_mass_properties() {
     // Cuboid 2hx x 2hy: m = rho 4 hx hy, J = m (4hx^2 + 4hy^2)/12; attach at the top edge: h = hy.
-    let p = body_of("kind = \"cuboid\"\nhalf_extents = [0.1, 0.5]\ndensity = 10.0\nattach = [0.0, 0.5]");
+    let p = body_of(
+        "kind = \"cuboid\"\nhalf_extents = [0.1, 0.5]\ndensity = 10.0\nattach = [0.0, 0.5]",
+    );
     assert_relative_eq!(p.m, 2.0, max_relative = 1e-12);
     assert_relative_eq!(p.j, 2.0 * (0.04 + 1.0) / 12.0, max_relative = 1e-12);
     assert_relative_eq!(p.h, 0.5, max_relative = 1e-12);
@@ -181,7 +225,9 @@ fn shapes_get_closed_form_mass_properties() {
     assert_relative_eq!(p.h, 0.3, max_relative = 1e-12);
     // Right triangle (0,0), (3,0), (0,3) given clockwise: centroid (1, 1), area 4.5,
     // J about the centroid = m (a^2 + b^2) / 18 for legs a = b = 3; attached at the origin.
-    let p = body_of("kind = \"polygon\"\npoints = [[0.0, 0.0], [0.0, 3.0], [3.0, 0.0]]\ndensity = 1.0\nattach = [0.0, 0.0]");
+    let p = body_of(
+        "kind = \"polygon\"\npoints = [[0.0, 0.0], [0.0, 3.0], [3.0, 0.0]]\ndensity = 1.0\nattach = [0.0, 0.0]",
+    );
     assert_relative_eq!(p.m, 4.5, max_relative = 1e-12);
     assert_relative_eq!(p.j, 4.5 * 18.0 / 18.0, max_relative = 1e-12);
     assert_relative_eq!(p.h, 2f64.sqrt(), max_relative = 1e-12);

@@ -48,7 +48,12 @@ fn paper_orbits_match_model_md_and_return_under_rk4() {
             sample_s: p.period(),
             n_intervals: 1,
         };
-        let (ys, _) = rk4::integrate(&ExactSystem { params: &p }, [x0[0], x0[1], x0[2], x0[3], 0.0], grid, p.period() / steps as f64);
+        let (ys, _) = rk4::integrate(
+            &ExactSystem { params: &p },
+            [x0[0], x0[1], x0[2], x0[3], 0.0],
+            grid,
+            p.period() / steps as f64,
+        );
         let scale = x0.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let gap = (0..4).fold(0.0_f64, |m, i| m.max((ys[1][i] - x0[i]).abs()));
         eprintln!("h = {h}: RK4 return gap {:.2e} relative", gap / scale);
@@ -56,7 +61,10 @@ fn paper_orbits_match_model_md_and_return_under_rk4() {
 
         assert_eq!(orbit.stability, Stability::Stable);
         for [re, im] in orbit.multipliers {
-            assert!((re.hypot(im) - 1.0).abs() < MODULUS_TOL, "multiplier {re} + {im}i");
+            assert!(
+                (re.hypot(im) - 1.0).abs() < MODULUS_TOL,
+                "multiplier {re} + {im}i"
+            );
         }
     }
 }
@@ -68,7 +76,11 @@ fn monodromy_preserves_phase_volume() {
     let sc = shipped("paper-h50");
     let x0 = periodic::find(&sc.params, &sc.groups).unwrap().initial;
     let (_, m) = periodic::flow_with_monodromy(&sc.params, &x0, sc.params.period()).unwrap();
-    assert!((m.determinant() - 1.0).abs() < 1e-8, "det M = {}", m.determinant());
+    assert!(
+        (m.determinant() - 1.0).abs() < 1e-8,
+        "det M = {}",
+        m.determinant()
+    );
 }
 
 /// model.md's confirmed parametric instability: eps = 200, mu = 0.5, sigma = 0.02 and
@@ -97,6 +109,10 @@ fn parametric_tongue_orbit_is_unstable_with_model_md_multiplier() {
     let orbit = periodic::find(&p, &gr).unwrap();
     eprintln!("tongue: max |lambda| = {:.6}", orbit.max_modulus);
     // model.md prints 1.032: agreement to its last digit.
-    assert!((orbit.max_modulus - 1.032).abs() <= 5e-4, "{}", orbit.max_modulus);
+    assert!(
+        (orbit.max_modulus - 1.032).abs() <= 5e-4,
+        "{}",
+        orbit.max_modulus
+    );
     assert_eq!(orbit.stability, Stability::Unstable);
 }

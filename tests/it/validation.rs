@@ -1,0 +1,318 @@
+//! One data-driven case per validation rule: each mutates a valid scenario, runs
+//! `solidpend run` on it, and asserts exit code 2, the offending key in the message, and that
+//! nothing was written. `check` is the only caller, so a new rule is one line.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+/// A small valid scenario; each case replaces one line (or appends one).
+const BASE: &str = r#"name = "base"
+[string]
+length = 1.0
+[body]
+mass = 2.0
+inertia = 0.5
+com_distance = 2.0
+[anchor]
+a = 0.1
+b = 0.08
+omega = 2.0
+[initial]
+theta = 0.05
+[time]
+duration = 1.0
+sample = 0.05
+[solvers]
+reference = { rtol = 1e-10, atol = 1e-12 }
+rk4 = { dt = 1e-3 }
+"#;
+
+/// Runs `solidpend run` on `text` and asserts it is refused, naming `key` (and `also`).
+fn check_with_args(text: &str, args: &[&str], key: &str, also: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("case.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("out");
+    let assert = Command::cargo_bin("solidpend")
+        .unwrap()
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .args(args)
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+    assert!(stderr.contains(key), "message lacks `{key}`:\n{stderr}");
+    assert!(stderr.contains(also), "message lacks `{also}`:\n{stderr}");
+    assert!(
+        stderr.contains("case.toml") || args.iter().any(|a| a.starts_with("--solvers")),
+        "message lacks the file:\n{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out.exists(), "output written despite the error");
+    assert!(empty_of_outputs(dir.path()));
+}
+
+fn empty_of_outputs(dir: &Path) -> bool {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .all(|e| e.unwrap().file_name() == "case.toml")
+}
+
+fn check(text: &str, key: &str, also: &str) {
+    check_with_args(text, &[], key, also);
+}
+
+fn replace(line: &str, with: &str) -> String {
+    assert!(BASE.contains(line), "BASE lacks {line}");
+    BASE.replacen(line, with, 1)
+}
+
+#[test]
+fn the_base_scenario_is_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("case.toml");
+    std::fs::write(&file, BASE).unwrap();
+    Command::cargo_bin("solidpend")
+        .unwrap()
+        .args(["run", "--out"])
+        .arg(dir.path().join("out"))
+        .arg(&file)
+        .assert()
+        .success();
+    assert!(dir.path().join("out/base/rk4.csv").exists());
+}
+
+#[test]
+fn syntax_errors_keep_line_and_column() {
+    check(
+        &replace("length = 1.0", "length = = 1.0"),
+        "line 3",
+        "column",
+    );
+}
+
+#[test]
+fn unknown_keys_are_rejected() {
+    check(&format!("colour = 1\n{BASE}"), "colour", "unknown field");
+    check(&replace("mass = 2.0", "massa = 2.0"), "body", "massa");
+    check(
+        &replace("rk4 = { dt = 1e-3 }", "rk5 = { dt = 1e-3 }"),
+        "solvers",
+        "rk5",
+    );
+}
+
+#[test]
+fn missing_and_mistyped_keys_are_rejected() {
+    check(&replace("length = 1.0", "# no length"), "string", "length");
+    check(
+        &replace("mass = 2.0", "mass = \"two\""),
+        "body.mass",
+        "invalid type",
+    );
+    check(
+        &replace("[anchor]\na = 0.1\n", "[anchor]\n"),
+        "anchor",
+        "`a`",
+    );
+    check(&replace("mass = 2.0\n", ""), "body.mass", "required");
+}
+
+#[test]
+fn numbers_must_be_finite() {
+    check(&replace("mass = 2.0", "mass = nan"), "body.mass", "finite");
+    check(
+        &replace("length = 1.0", "length = inf"),
+        "string.length",
+        "finite",
+    );
+    check(
+        &replace("theta = 0.05", "theta = -inf"),
+        "initial.theta",
+        "finite",
+    );
+}
+
+#[test]
+fn positive_keys_must_be_positive() {
+    for (line, bad, key) in [
+        ("length = 1.0", "length = 0.0", "string.length"),
+        ("mass = 2.0", "mass = -2.0", "body.mass"),
+        (
+            "com_distance = 2.0",
+            "com_distance = 0",
+            "body.com_distance",
+        ),
+        ("omega = 2.0", "omega = 0.0", "anchor.omega"),
+        ("duration = 1.0", "duration = -1.0", "time.duration"),
+        ("sample = 0.05", "sample = 0.0", "time.sample"),
+        (
+            "rk4 = { dt = 1e-3 }",
+            "rk4 = { dt = 0.0 }",
+            "solvers.rk4.dt",
+        ),
+        ("rtol = 1e-10", "rtol = 0.0", "solvers.reference.rtol"),
+        ("atol = 1e-12", "atol = -1e-12", "solvers.reference.atol"),
+    ] {
+        check(&replace(line, bad), key, "> 0");
+    }
+    check(&format!("g = 0.0\n{BASE}"), "g = 0", "> 0");
+}
+
+#[test]
+fn zero_inertia_is_refused_as_degenerate() {
+    check(
+        &replace("inertia = 0.5", "inertia = 0.0"),
+        "body.inertia",
+        "degenerate",
+    );
+}
+
+#[test]
+fn ellipse_axes_must_be_non_negative() {
+    check(&replace("a = 0.1", "a = -0.1"), "anchor.a", ">= 0");
+    check(&replace("b = 0.08", "b = -0.08"), "anchor.b", ">= 0");
+}
+
+#[test]
+fn sample_must_be_a_whole_multiple_of_every_dt() {
+    check(
+        &replace("rk4 = { dt = 1e-3 }", "rk4 = { dt = 0.03 }"),
+        "solvers.rk4.dt",
+        "whole number",
+    );
+    check(
+        &replace("rk4 = { dt = 1e-3 }", "paper-ode = { dt = 0.07 }"),
+        "solvers.paper-ode.dt",
+        "whole number",
+    );
+}
+
+#[test]
+fn duration_must_be_a_whole_multiple_of_sample() {
+    check(
+        &replace("duration = 1.0", "duration = 1.01"),
+        "time.duration",
+        "whole multiple",
+    );
+}
+
+#[test]
+fn sample_and_step_counts_are_bounded() {
+    check(
+        &replace("duration = 1.0", "duration = 1e6"),
+        "time.sample",
+        "at most 1e7",
+    );
+    check(
+        &replace("duration = 1.0", "duration = 2e5")
+            .replacen("sample = 0.05", "sample = 1.0", 1)
+            .replacen("dt = 1e-3", "dt = 1e-4", 1),
+        "solvers.rk4.dt",
+        "at most 1e9",
+    );
+}
+
+#[test]
+fn names_must_be_safe_folder_names() {
+    check(
+        &replace("name = \"base\"", "name = \"../escape\""),
+        "name",
+        "[A-Za-z0-9_-]+",
+    );
+}
+
+#[test]
+fn a_body_is_given_one_way_only() {
+    let shape = "[body.shape]\nkind = \"ball\"\nradius = 0.5\ndensity = 1.0\nattach = [0.0, 0.5]\n";
+    check(
+        &replace("[anchor]", &format!("{shape}[anchor]")),
+        "body.mass",
+        "together with [body.shape]",
+    );
+}
+
+#[test]
+fn shapes_are_checked() {
+    let body = "[body]\nmass = 2.0\ninertia = 0.5\ncom_distance = 2.0\n";
+    let with = |shape: &str| replace(body, &format!("[body.shape]\n{shape}\n"));
+    check(
+        &with("kind = \"star\"\ndensity = 1.0\nattach = [0.0, 1.0]"),
+        "body.shape.kind",
+        "one of",
+    );
+    check(
+        &with("kind = \"ball\"\ndensity = 1.0\nattach = [0.0, 1.0]"),
+        "body.shape.radius",
+        "required",
+    );
+    check(
+        &with("kind = \"ball\"\nradius = 1.0\ndensity = 0.0\nattach = [0.0, 1.0]"),
+        "body.shape.density",
+        "> 0",
+    );
+    check(
+        &with("kind = \"ball\"\nradius = 1.0\ndensity = 1.0\nattach = [0.0, 0.0]"),
+        "body.shape.attach",
+        "centre of mass",
+    );
+    check(
+        &with("kind = \"cuboid\"\nhalf_extents = [0.1, -1.0]\ndensity = 1.0\nattach = [0.0, 1.0]"),
+        "body.shape.half_extents[1]",
+        "> 0",
+    );
+    check(
+        &with(
+            "kind = \"polygon\"\npoints = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]]\ndensity = 1.0\nattach = [0.0, 1.0]",
+        ),
+        "body.shape.points",
+        "convex",
+    );
+    check(
+        &with(
+            "kind = \"polygon\"\npoints = [[0.0, 0.0], [2.0, 0.0]]\ndensity = 1.0\nattach = [0.0, 1.0]",
+        ),
+        "body.shape.points",
+        "at least 3",
+    );
+}
+
+#[test]
+fn initial_state_choices_are_checked() {
+    check(
+        &replace("theta = 0.05", "from = \"series\""),
+        "initial.from",
+        "one of",
+    );
+    check(
+        &replace("theta = 0.05", "from = \"periodic\"\ntheta = 0.05"),
+        "initial.theta",
+        "periodic",
+    );
+}
+
+#[test]
+fn solver_selection_must_name_configured_solvers() {
+    check_with_args(BASE, &["--solvers", "rk5"], "rk5", "known solvers");
+    check_with_args(
+        BASE,
+        &["--solvers", "paper-ode"],
+        "paper-ode",
+        "does not configure",
+    );
+}
+
+#[test]
+fn a_periodic_orbit_at_a_resonance_is_refused_naming_it() {
+    // omega_n = sqrt(g/l)/w = 1 exactly: the string pendulum's own frequency is the forcing's.
+    // With h tiny against l the slow mode sits on n = 1 and D1 ~ 0: no periodic response.
+    let text = BASE
+        .replacen("theta = 0.05", "from = \"periodic\"", 1)
+        .replacen("com_distance = 2.0", "com_distance = 1e-3", 1)
+        .replacen("inertia = 0.5", "inertia = 1e-3", 1)
+        .replacen("omega = 2.0", "omega = 3.1320919526731652", 1);
+    check(&text, "initial.from", "forced resonance is n = 1");
+}
