@@ -140,18 +140,19 @@ fn run_command(
         let name = p.scenario.name.clone();
         let outcome = run::execute(p, &mut |id| progress.start(&name, id))?;
         let dir = output::write_scenario(out, &name, &output::render(&outcome))?;
-        for w in &outcome.warnings {
-            eprintln!("warning: {name}: {}", w.message);
-        }
+        progress.suspend(|| {
+            for w in &outcome.warnings {
+                eprintln!("warning: {name}: {}", w.message);
+            }
+            if format == Format::Text {
+                print!("{}", run_text(&outcome, &dir));
+            }
+        });
         reports.push((outcome, dir));
     }
     progress.finish();
     match format {
-        Format::Text => {
-            for (outcome, dir) in &reports {
-                print!("{}", run_text(outcome, dir));
-            }
-        }
+        Format::Text => {}
         Format::Json => {
             let all: Vec<_> = reports
                 .iter()
@@ -340,6 +341,11 @@ impl Progress {
             self.bar.inc(1);
             self.bar.set_message(format!("{scenario}: {solver}"));
         }
+    }
+
+    /// Runs `f` (which prints) with the bar cleared, so lines and bar do not interleave.
+    fn suspend(&self, f: impl FnOnce()) {
+        self.bar.suspend(f);
     }
 
     fn finish(&self) {

@@ -193,7 +193,7 @@ fn body(c: &Check, raw: RawBody) -> Result<(Body, f64, f64, f64), InputError> {
             let attach = c.point("body.shape.attach", s.attach)?;
             let shape = Shape::new(kind, density, attach);
             let h = shape.com_distance();
-            if !(h > 1e-9 * shape_size(&shape)) {
+            if h <= 1e-9 * shape_size(&shape) {
                 return Err(c.invalid(
                     "body.shape.attach",
                     format!("[{}, {}]", attach[0], attach[1]),
