@@ -1,0 +1,50 @@
+//! Cost benchmarks (criterion): one RK4 step of the exact equations (the brief's target is an
+//! allocation-free step of about 0.1 us), one right-hand side of the paper's ODE, a whole
+//! `rk4` and `reference` run of the default scenario, and the Newton shooting for its orbit.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+
+use solidpend::periodic;
+use solidpend::scenario::Scenario;
+use solidpend::solvers::system::{ExactSystem, OdeSystem, PaperSystem};
+use solidpend::solvers::{self, Problem, rk4};
+
+fn benches(c: &mut Criterion) {
+    let sc = Scenario::embedded_default();
+    let p = sc.params;
+    let exact = ExactSystem { params: &p };
+    let paper = PaperSystem {
+        params: &p,
+        groups: &sc.groups,
+    };
+    let y = [0.01, -0.02, 0.003, -0.001, 0.0];
+    c.bench_function("rk4 step, exact equations", |b| {
+        b.iter(|| rk4::step(&exact, black_box(1.3), black_box(&y), 1e-3))
+    });
+    c.bench_function("rhs, paper ode", |b| {
+        b.iter(|| paper.rhs(black_box(1.3), black_box(&y)))
+    });
+    let orbit = periodic::find(&p, &sc.groups).unwrap();
+    let problem = Problem {
+        params: &p,
+        groups: &sc.groups,
+        initial: orbit.initial,
+        grid: sc.time,
+    };
+    let mut group = c.benchmark_group("paper-h200, 90 s");
+    group.sample_size(20);
+    for spec in &sc.solvers {
+        group.bench_function(spec.id(), |b| {
+            b.iter(|| solvers::run(spec, &problem).unwrap())
+        });
+    }
+    group.bench_function("periodic orbit", |b| {
+        b.iter(|| periodic::find(&p, &sc.groups).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(solver_benches, benches);
+criterion_main!(solver_benches);
