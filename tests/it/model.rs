@@ -232,3 +232,27 @@ fn shapes_get_closed_form_mass_properties() {
     assert_relative_eq!(p.j, 4.5 * 18.0 / 18.0, max_relative = 1e-12);
     assert_relative_eq!(p.h, 2f64.sqrt(), max_relative = 1e-12);
 }
+
+#[test]
+fn anchor_velocity_and_acceleration_are_derivatives_of_its_position() {
+    // Central differences with step 1e-5 s are accurate to O(k^2) ~ 1e-10 relative here.
+    let p = moderate();
+    let k = 1e-5;
+    for t in [0.0, 0.4, 1.7, 3.1] {
+        let [x1, y1] = p.anchor_position(t + k);
+        let [x0, y0] = p.anchor_position(t - k);
+        let [vx, vy] = p.anchor_velocity(t);
+        assert!(
+            (vx - (x1 - x0) / (2.0 * k)).abs() < 1e-9 && (vy - (y1 - y0) / (2.0 * k)).abs() < 1e-9
+        );
+        let [v1x, v1y] = p.anchor_velocity(t + k);
+        let [v0x, v0y] = p.anchor_velocity(t - k);
+        let [ax, ay] = p.anchor_acceleration(t);
+        assert!(
+            (ax - (v1x - v0x) / (2.0 * k)).abs() < 1e-9
+                && (ay - (v1y - v0y) / (2.0 * k)).abs() < 1e-9
+        );
+    }
+    // O1(0) is the ellipse's lowest point (Y down): (0, b).
+    assert_eq!(p.anchor_position(0.0), [0.0, p.b]);
+}
