@@ -1,8 +1,27 @@
 //! The diagnostic columns every ODE trajectory carries: the string tension of the exact model
-//! at each sampled state, and the energy-work residual E(t) - E(0) - W(t).
+//! at each sampled state, and the energy-work residual E(t) - E(0) - W(t); and the packing of
+//! an integrated (state + work) sequence into a [`Trajectory`].
 
-use super::Column;
+use super::{Column, Cost, Trajectory};
 use crate::model::{Params, State, diagnostics};
+
+/// The integrators' augmented initial state: the state with zero work done.
+pub(super) fn augmented(x0: State) -> [f64; 5] {
+    [x0[0], x0[1], x0[2], x0[3], 0.0]
+}
+
+/// A trajectory from augmented states `[theta, phi, theta_dot, phi_dot, W]` sampled at `t`.
+pub(super) fn from_augmented(p: &Params, t: Vec<f64>, ys: &[[f64; 5]], cost: Cost) -> Trajectory {
+    let states: Vec<State> = ys.iter().map(|y| [y[0], y[1], y[2], y[3]]).collect();
+    let work: Vec<f64> = ys.iter().map(|y| y[4]).collect();
+    let columns = diagnostic_columns(p, &t, &states, &work);
+    Trajectory {
+        t,
+        states,
+        columns,
+        cost,
+    }
+}
 
 /// Tension (N) and energy-work residual (J) columns for sampled states `states` at times `t`,
 /// given the anchor work `work` (J) accumulated along the same trajectory.

@@ -1,8 +1,9 @@
 //! The `reference` solver: DOP853 on the exact equations at tight tolerances, output exactly at
 //! the sample times. It always runs; every other solver is measured against it.
 
+use super::diagnostics::{augmented, from_augmented};
 use super::system::ExactSystem;
-use super::{Cost, Problem, Solver, Tolerances, Trajectory, diagnostic_columns, dop853};
+use super::{Cost, Problem, Solver, Tolerances, Trajectory, dop853};
 use crate::error::SolveError;
 
 /// A sample interval that needs more steps than this is a runaway solution (a smooth valid
@@ -19,11 +20,10 @@ impl Solver for Reference {
             params: problem.params,
         };
         let t = problem.grid.times();
-        let x0 = problem.initial;
         let dense = dop853::solve(
             &system,
             0.0,
-            [x0[0], x0[1], x0[2], x0[3], 0.0],
+            augmented(problem.initial),
             &t,
             self.tol,
             MAX_STEPS_PER_SAMPLE,
@@ -33,22 +33,11 @@ impl Solver for Reference {
             t_s: f.t_s,
             message: f.message,
         })?;
-        let states: Vec<_> = dense
-            .states
-            .iter()
-            .map(|y| [y[0], y[1], y[2], y[3]])
-            .collect();
-        let work: Vec<f64> = dense.states.iter().map(|y| y[4]).collect();
-        let columns = diagnostic_columns(problem.params, &t, &states, &work);
-        Ok(Trajectory {
-            t,
-            states,
-            columns,
-            cost: Cost {
-                wall_s: 0.0,
-                steps: dense.steps,
-                rhs_evals: dense.rhs_evals,
-            },
-        })
+        let cost = Cost {
+            wall_s: 0.0,
+            steps: dense.steps,
+            rhs_evals: dense.rhs_evals,
+        };
+        Ok(from_augmented(problem.params, t, &dense.states, cost))
     }
 }

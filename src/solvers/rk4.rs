@@ -2,8 +2,9 @@
 //! state lives on the stack and a step allocates nothing. The `rk4` solver runs it on the
 //! exact equations.
 
+use super::diagnostics::{augmented, from_augmented};
 use super::system::{ExactSystem, OdeSystem};
-use super::{Cost, Problem, Solver, TimeGrid, Trajectory, diagnostic_columns};
+use super::{Cost, Problem, Solver, TimeGrid, Trajectory};
 use crate::error::SolveError;
 
 /// RK4 on the exact equations with fixed step `dt_s` (s); `dt_s` divides the sample interval.
@@ -80,8 +81,7 @@ pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
     problem: &Problem,
     dt: f64,
 ) -> Result<Trajectory, SolveError> {
-    let x0 = problem.initial;
-    let (ys, steps) = integrate(system, [x0[0], x0[1], x0[2], x0[3], 0.0], problem.grid, dt);
+    let (ys, steps) = integrate(system, augmented(problem.initial), problem.grid, dt);
     let t = problem.grid.times();
     if let Some(k) = ys.iter().position(|y| y.iter().any(|v| !v.is_finite())) {
         return Err(SolveError::Failed {
@@ -90,17 +90,10 @@ pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
             message: format!("the state is no longer finite (dt = {dt} s)"),
         });
     }
-    let states: Vec<_> = ys.iter().map(|y| [y[0], y[1], y[2], y[3]]).collect();
-    let work: Vec<f64> = ys.iter().map(|y| y[4]).collect();
-    let columns = diagnostic_columns(problem.params, &t, &states, &work);
-    Ok(Trajectory {
-        t,
-        states,
-        columns,
-        cost: Cost {
-            wall_s: 0.0,
-            steps,
-            rhs_evals: 4 * steps,
-        },
-    })
+    let cost = Cost {
+        wall_s: 0.0,
+        steps,
+        rhs_evals: 4 * steps,
+    };
+    Ok(from_augmented(problem.params, t, &ys, cost))
 }
