@@ -19,15 +19,6 @@ pub struct Difference {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ErrorMetrics(pub [Difference; 4]);
 
-impl ErrorMetrics {
-    pub fn theta(&self) -> Difference {
-        self.0[0]
-    }
-    pub fn phi(&self) -> Difference {
-        self.0[1]
-    }
-}
-
 impl Serialize for ErrorMetrics {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;

@@ -1,8 +1,9 @@
 //! Scenario files: the TOML interface of solidpend (documented key by key in
 //! `scenarios/README.md`). A file is parsed into the raw structures of [`raw`], then validated
-//! once, in [`validate`], into a [`Scenario`] whose every field is known good. Every rejection
+//! once, in [`validate`] (the `[body]` table in [`body`]), into a [`Scenario`] whose every field is known good. Every rejection
 //! names the file, the key path, the value and the rule.
 
+mod body;
 mod raw;
 mod shape;
 mod validate;

@@ -4,9 +4,9 @@
 
 use std::fmt::Display;
 
-use super::raw::{RawBody, RawFixedStep, RawInitial, RawScenario, RawSolvers};
-use super::shape::{self, Shape, ShapeKind};
-use super::{Body, Initial, Scenario};
+use super::body::body;
+use super::raw::{RawFixedStep, RawInitial, RawScenario, RawSolvers};
+use super::{Initial, Scenario};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
 use crate::solvers::{SolverSpec, TimeGrid, Tolerances};
@@ -25,12 +25,17 @@ pub const MAX_STEPS: f64 = 1e9;
 /// How close to an integer sample/dt and duration/sample must be, relative.
 pub const MULTIPLE_TOL: f64 = 1e-9;
 
-struct Check<'a> {
-    file: &'a str,
+pub(super) struct Check<'a> {
+    pub(super) file: &'a str,
 }
 
 impl Check<'_> {
-    fn invalid(&self, key: &str, value: impl Display, rule: impl Into<String>) -> InputError {
+    pub(super) fn invalid(
+        &self,
+        key: &str,
+        value: impl Display,
+        rule: impl Into<String>,
+    ) -> InputError {
         InputError::Invalid {
             file: self.file.to_string(),
             key: key.to_string(),
@@ -39,7 +44,7 @@ impl Check<'_> {
         }
     }
 
-    fn finite(&self, key: &str, v: f64) -> Result<f64, InputError> {
+    pub(super) fn finite(&self, key: &str, v: f64) -> Result<f64, InputError> {
         if v.is_finite() {
             Ok(v)
         } else {
@@ -47,7 +52,7 @@ impl Check<'_> {
         }
     }
 
-    fn positive(&self, key: &str, v: f64) -> Result<f64, InputError> {
+    pub(super) fn positive(&self, key: &str, v: f64) -> Result<f64, InputError> {
         if self.finite(key, v)? > 0.0 {
             Ok(v)
         } else {
@@ -55,7 +60,7 @@ impl Check<'_> {
         }
     }
 
-    fn non_negative(&self, key: &str, v: f64) -> Result<f64, InputError> {
+    pub(super) fn non_negative(&self, key: &str, v: f64) -> Result<f64, InputError> {
         if self.finite(key, v)? >= 0.0 {
             Ok(v)
         } else {
@@ -63,7 +68,7 @@ impl Check<'_> {
         }
     }
 
-    fn point(&self, key: &str, p: [f64; 2]) -> Result<[f64; 2], InputError> {
+    pub(super) fn point(&self, key: &str, p: [f64; 2]) -> Result<[f64; 2], InputError> {
         for v in p {
             if !v.is_finite() {
                 return Err(self.invalid(key, format!("[{}, {}]", p[0], p[1]), "must be finite"));
@@ -73,7 +78,7 @@ impl Check<'_> {
     }
 
     /// `n` when `numerator / denominator` is a whole number n >= 1 to MULTIPLE_TOL.
-    fn whole_ratio(&self, numerator: f64, denominator: f64) -> Option<f64> {
+    pub(super) fn whole_ratio(&self, numerator: f64, denominator: f64) -> Option<f64> {
         let r = numerator / denominator;
         let n = r.round();
         (n >= 1.0 && (r - n).abs() <= MULTIPLE_TOL * r).then_some(n)
@@ -167,148 +172,6 @@ fn name(c: &Check, name: Option<String>, stem: Option<&str>) -> Result<String, I
             "name",
             format!("{:?} (the file stem)", s.unwrap_or("")),
             "must match [A-Za-z0-9_-]+; set `name` in the file",
-        )),
-    }
-}
-
-/// The body's kind of description and (m, J, h).
-fn body(c: &Check, raw: RawBody) -> Result<(Body, f64, f64, f64), InputError> {
-    let direct = [
-        ("body.mass", raw.mass),
-        ("body.inertia", raw.inertia),
-        ("body.com_distance", raw.com_distance),
-    ];
-    match raw.shape {
-        Some(s) => {
-            if let Some((key, Some(v))) = direct.iter().find(|(_, v)| v.is_some()) {
-                return Err(c.invalid(
-                    key,
-                    v,
-                    "cannot be given together with [body.shape]: give either mass, inertia and \
-                     com_distance, or a shape",
-                ));
-            }
-            let kind = shape_kind(c, &s.kind, s.radius, s.half_extents, s.points)?;
-            let density = c.positive("body.shape.density", s.density)?;
-            let attach = c.point("body.shape.attach", s.attach)?;
-            let shape = Shape::new(kind, density, attach);
-            let h = shape.com_distance();
-            if h <= 1e-9 * shape_size(&shape) {
-                return Err(c.invalid(
-                    "body.shape.attach",
-                    format!("[{}, {}]", attach[0], attach[1]),
-                    format!(
-                        "must differ from the centre of mass [{}, {}]: h = |attach - C| must be > 0",
-                        shape.com[0], shape.com[1]
-                    ),
-                ));
-            }
-            Ok((Body::Shape(shape.clone()), shape.mass, shape.inertia, h))
-        }
-        None => {
-            for (key, v) in direct {
-                if v.is_none() {
-                    return Err(c.invalid(
-                        key,
-                        "(missing)",
-                        "is required: give body.mass, body.inertia and body.com_distance, or a \
-                         [body.shape]",
-                    ));
-                }
-            }
-            let m = c.positive("body.mass", raw.mass.unwrap_or_default())?;
-            let j = c.finite("body.inertia", raw.inertia.unwrap_or_default())?;
-            if j <= 0.0 {
-                return Err(c.invalid(
-                    "body.inertia",
-                    j,
-                    "must be > 0: J = 0 (a point mass at C) makes the two-degree-of-freedom \
-                     model degenerate",
-                ));
-            }
-            let h = c.positive("body.com_distance", raw.com_distance.unwrap_or_default())?;
-            Ok((Body::MassProperties, m, j, h))
-        }
-    }
-}
-
-fn shape_size(shape: &Shape) -> f64 {
-    match &shape.kind {
-        ShapeKind::Ball { radius } => *radius,
-        ShapeKind::Cuboid { half_extents } => half_extents[0].max(half_extents[1]),
-        ShapeKind::Polygon { points } => points
-            .iter()
-            .map(|p| p[0].abs().max(p[1].abs()))
-            .fold(0.0, f64::max),
-    }
-}
-
-fn shape_kind(
-    c: &Check,
-    kind: &str,
-    radius: Option<f64>,
-    half_extents: Option<[f64; 2]>,
-    points: Option<Vec<[f64; 2]>>,
-) -> Result<ShapeKind, InputError> {
-    let unused = |key: &str, present: bool| -> Result<(), InputError> {
-        if present {
-            Err(c.invalid(key, "(given)", format!("is not used by kind = {kind:?}")))
-        } else {
-            Ok(())
-        }
-    };
-    let required =
-        |key: &str| c.invalid(key, "(missing)", format!("is required by kind = {kind:?}"));
-    match kind {
-        "ball" => {
-            unused("body.shape.half_extents", half_extents.is_some())?;
-            unused("body.shape.points", points.is_some())?;
-            let r = radius.ok_or_else(|| required("body.shape.radius"))?;
-            Ok(ShapeKind::Ball {
-                radius: c.positive("body.shape.radius", r)?,
-            })
-        }
-        "cuboid" => {
-            unused("body.shape.radius", radius.is_some())?;
-            unused("body.shape.points", points.is_some())?;
-            let [hx, hy] = half_extents.ok_or_else(|| required("body.shape.half_extents"))?;
-            Ok(ShapeKind::Cuboid {
-                half_extents: [
-                    c.positive("body.shape.half_extents[0]", hx)?,
-                    c.positive("body.shape.half_extents[1]", hy)?,
-                ],
-            })
-        }
-        "polygon" => {
-            unused("body.shape.radius", radius.is_some())?;
-            unused("body.shape.half_extents", half_extents.is_some())?;
-            let mut pts = points.ok_or_else(|| required("body.shape.points"))?;
-            if pts.len() < 3 {
-                return Err(c.invalid(
-                    "body.shape.points",
-                    format!("{} points", pts.len()),
-                    "must list at least 3 vertices",
-                ));
-            }
-            for (i, p) in pts.iter().enumerate() {
-                c.point(&format!("body.shape.points[{i}]"), *p)?;
-            }
-            if shape::signed_area2(&pts) < 0.0 {
-                pts.reverse();
-            }
-            if !shape::is_strictly_convex_ccw(&pts) {
-                return Err(c.invalid(
-                    "body.shape.points",
-                    format!("{pts:?}"),
-                    "must be the vertices of a strictly convex polygon, in order",
-                ));
-            }
-            Ok(ShapeKind::Polygon { points: pts })
-        }
-        other => Err(c.invalid(
-            "body.shape.kind",
-            format!("{other:?}"),
-            "must be one of \"ball\", \"cuboid\", \"polygon\"",
         )),
     }
 }

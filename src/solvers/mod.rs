@@ -51,14 +51,6 @@ impl SolverSpec {
             SolverSpec::PaperOde { .. } => "paper-ode",
         }
     }
-
-    /// The fixed step (s) of a fixed-step solver; `None` for adaptive ones.
-    pub fn fixed_dt(&self) -> Option<f64> {
-        match self {
-            SolverSpec::Reference(_) => None,
-            SolverSpec::Rk4 { dt_s } | SolverSpec::PaperOde { dt_s } => Some(*dt_s),
-        }
-    }
 }
 
 /// Every solver id this build knows, for messages and `--solvers` checking.
