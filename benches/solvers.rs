@@ -30,6 +30,7 @@ fn benches(c: &mut Criterion) {
     let problem = Problem {
         params: &p,
         groups: &sc.groups,
+        body: &sc.body,
         initial: orbit.initial,
         grid: sc.time,
     };

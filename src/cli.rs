@@ -210,7 +210,7 @@ fn run_text(outcome: &Outcome, dir: &std::path::Path) -> String {
     }
     let _ = writeln!(
         s,
-        "  {:<10} {:>9} {:>10} {:>10}  {:>11} {:>11} {:>11} {:>11}",
+        "  {:<16} {:>9} {:>10} {:>10}  {:>11} {:>11} {:>11} {:>11}",
         "solver", "wall [s]", "steps", "rhs evals", "theta", "phi", "theta_dot", "phi_dot"
     );
     for r in &outcome.runs {
@@ -226,7 +226,7 @@ fn run_text(outcome: &Outcome, dir: &std::path::Path) -> String {
         };
         let _ = writeln!(
             s,
-            "  {:<10} {:>9.3} {:>10} {:>10}  {}",
+            "  {:<16} {:>9.3} {:>10} {:>10}  {}",
             r.spec.id(),
             c.wall_s,
             c.steps,

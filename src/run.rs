@@ -119,6 +119,7 @@ pub fn execute(prepared: Prepared, on_solver: &mut dyn FnMut(&str)) -> Result<Ou
     let problem = Problem {
         params: &sc.params,
         groups: &sc.groups,
+        body: &sc.body,
         initial: prepared.initial,
         grid: sc.time,
     };

@@ -76,6 +76,16 @@ pub struct RawSolvers {
     pub rk4: Option<RawFixedStep>,
     #[serde(rename = "paper-ode")]
     pub paper_ode: Option<RawFixedStep>,
+    pub rapier: Option<RawRapier>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRapier {
+    pub dt: f64,
+    pub substeps: Option<i64>,
+    pub strings: Option<Vec<String>>,
+    pub precision: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

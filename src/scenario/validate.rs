@@ -5,10 +5,11 @@
 use std::fmt::Display;
 
 use super::body::body;
-use super::raw::{RawFixedStep, RawInitial, RawScenario, RawSolvers};
+use super::raw::{RawFixedStep, RawInitial, RawRapier, RawScenario, RawSolvers};
 use super::{Initial, Scenario};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
+use crate::solvers::engine::{EngineConfig, Precision, StringModel};
 use crate::solvers::{SolverSpec, TimeGrid, Tolerances};
 
 /// Gravity when the file gives none, m/s^2.
@@ -221,6 +222,7 @@ fn solvers(
         reference: None,
         rk4: None,
         paper_ode: None,
+        rapier: None,
     });
     let reference = match raw.reference {
         Some(t) => Tolerances {
@@ -262,6 +264,67 @@ fn solvers(
         specs.push(SolverSpec::PaperOde {
             dt_s: fixed("solvers.paper-ode.dt", s)?,
         });
+    }
+    if let Some(e) = &raw.rapier {
+        let dt_s = fixed("solvers.rapier.dt", &RawFixedStep { dt: e.dt })?;
+        specs.extend(engine(c, e, dt_s)?);
+    }
+    Ok(specs)
+}
+
+/// Substeps above this are far past where the engine's error stops improving.
+pub const MAX_SUBSTEPS: i64 = 1000;
+
+fn engine(c: &Check, raw: &RawRapier, dt_s: f64) -> Result<Vec<SolverSpec>, InputError> {
+    let substeps = raw.substeps.unwrap_or(4);
+    if !(1..=MAX_SUBSTEPS).contains(&substeps) {
+        return Err(c.invalid(
+            "solvers.rapier.substeps",
+            substeps,
+            format!("must be a whole number from 1 to {MAX_SUBSTEPS}"),
+        ));
+    }
+    let precision = match raw.precision.as_deref().unwrap_or("f64") {
+        "f64" => Precision::F64,
+        "f32" => Precision::F32,
+        other => {
+            return Err(c.invalid(
+                "solvers.rapier.precision",
+                format!("{other:?}"),
+                "must be \"f64\" or \"f32\"",
+            ));
+        }
+    };
+    let names = raw
+        .strings
+        .clone()
+        .unwrap_or_else(|| vec!["distance".into()]);
+    if names.is_empty() {
+        return Err(c.invalid(
+            "solvers.rapier.strings",
+            "[]",
+            "must name at least one formulation",
+        ));
+    }
+    let mut specs: Vec<SolverSpec> = Vec::new();
+    for (i, name) in names.iter().enumerate() {
+        let key = format!("solvers.rapier.strings[{i}]");
+        let Some(&(_, string)) = StringModel::ALL.iter().find(|(n, _)| n == name) else {
+            return Err(c.invalid(
+                &key,
+                format!("{name:?}"),
+                "must be one of \"distance\", \"rope\", \"multibody\"",
+            ));
+        };
+        if names[..i].contains(name) {
+            return Err(c.invalid(&key, format!("{name:?}"), "is listed twice"));
+        }
+        specs.push(SolverSpec::Engine(EngineConfig {
+            dt_s,
+            substeps: substeps as usize,
+            string,
+            precision,
+        }));
     }
     Ok(specs)
 }

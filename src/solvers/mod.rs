@@ -9,6 +9,7 @@
 
 mod diagnostics;
 pub mod dop853;
+pub mod engine;
 pub mod paper_ode;
 pub mod reference;
 pub mod rk4;
@@ -20,6 +21,7 @@ use serde::Serialize;
 
 use crate::error::SolveError;
 use crate::model::{Groups, Params, State};
+use crate::scenario::Body;
 
 pub use diagnostics::diagnostic_columns;
 
@@ -40,6 +42,8 @@ pub enum SolverSpec {
     Rk4 { dt_s: f64 },
     /// Classical RK4 on the paper's eqs. (13)-(14) as printed, fixed step `dt_s` (s).
     PaperOde { dt_s: f64 },
+    /// The rapier2d physics engine with one string formulation.
+    Engine(engine::EngineConfig),
 }
 
 impl SolverSpec {
@@ -49,12 +53,24 @@ impl SolverSpec {
             SolverSpec::Reference(_) => "reference",
             SolverSpec::Rk4 { .. } => "rk4",
             SolverSpec::PaperOde { .. } => "paper-ode",
+            SolverSpec::Engine(c) => match c.string {
+                engine::StringModel::Distance => "rapier-distance",
+                engine::StringModel::Rope => "rapier-rope",
+                engine::StringModel::Multibody => "rapier-multibody",
+            },
         }
     }
 }
 
 /// Every solver id this build knows, for messages and `--solvers` checking.
-pub const KNOWN_IDS: &[&str] = &["reference", "rk4", "paper-ode"];
+pub const KNOWN_IDS: &[&str] = &[
+    "reference",
+    "rk4",
+    "paper-ode",
+    "rapier-distance",
+    "rapier-rope",
+    "rapier-multibody",
+];
 
 /// The one place a spec becomes a solver.
 pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
@@ -62,6 +78,7 @@ pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
         SolverSpec::Reference(tol) => Box::new(reference::Reference { tol }),
         SolverSpec::Rk4 { dt_s } => Box::new(rk4::Rk4 { dt_s }),
         SolverSpec::PaperOde { dt_s } => Box::new(paper_ode::PaperOde { dt_s }),
+        SolverSpec::Engine(config) => Box::new(engine::Engine { config }),
     }
 }
 
@@ -93,6 +110,8 @@ impl TimeGrid {
 pub struct Problem<'a> {
     pub params: &'a Params,
     pub groups: &'a Groups,
+    /// How the body was given: the engine uses a shape as its collider.
+    pub body: &'a Body,
     pub initial: State,
     pub grid: TimeGrid,
 }

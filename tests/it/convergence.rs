@@ -13,6 +13,7 @@ fn rk4_theta_error(dt: f64) -> f64 {
     let problem = Problem {
         params: &sc.params,
         groups: &sc.groups,
+        body: &sc.body,
         initial: [0.05, 0.05, 0.0, 0.0],
         grid: TimeGrid {
             sample_s: 0.1,

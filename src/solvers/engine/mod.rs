@@ -1,0 +1,76 @@
+//! The physics-engine solvers `rapier-distance`, `rapier-rope` and `rapier-multibody`: rapier2d
+//! simulates the pendulum from bodies, a joint and a moving anchor, never from the Lagrange
+//! equations, so it is the testbed's independent witness.
+//!
+//! Both precisions are compiled in from one adapter source (`adapter.rs`), instantiated once
+//! over `rapier2d-f64` ([`f64`](self::f64)) and once over `rapier2d` (`f32`). Only this module
+//! imports rapier. Nothing in rapier's defaults may bias a comparison: sleeping and CCD are
+//! off, damping is zero (multibody joints included), velocity clamps are raised, and joint
+//! softness stays at its rigid default.
+//!
+//! The `multibody` formulation runs in the anchor's frame: rapier 0.36.1 cannot drive a
+//! kinematic multibody root (the root never moves, and with a fixed anchor the free period
+//! comes out wrong; `f64::tests` documents it), so the root is fixed and the anchor's
+//! acceleration, taken at mid-step, is folded into gravity.
+
+mod f32;
+mod f64;
+
+use serde::Serialize;
+
+use super::{Problem, Solver, Trajectory};
+use crate::error::SolveError;
+
+/// How the string is modelled in the engine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StringModel {
+    /// A bilateral distance constraint |O1 O2| = l (a stiff acceleration-based motor).
+    Distance,
+    /// rapier's one-sided rope joint: |O1 O2| <= l, so the string can go slack.
+    Rope,
+    /// Reduced coordinates: fixed root, revolute, massless string link, revolute, body, in the
+    /// anchor's frame.
+    Multibody,
+}
+
+impl StringModel {
+    pub const ALL: [(&'static str, StringModel); 3] = [
+        ("distance", StringModel::Distance),
+        ("rope", StringModel::Rope),
+        ("multibody", StringModel::Multibody),
+    ];
+}
+
+/// Which rapier build runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    F64,
+    F32,
+}
+
+/// A validated engine configuration.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct EngineConfig {
+    /// Engine step, s; divides the sample interval.
+    pub dt_s: f64,
+    /// rapier's solver substeps per step (`num_solver_iterations`).
+    pub substeps: usize,
+    pub string: StringModel,
+    pub precision: Precision,
+}
+
+/// The engine solver for one configuration.
+pub struct Engine {
+    pub config: EngineConfig,
+}
+
+impl Solver for Engine {
+    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+        match self.config.precision {
+            Precision::F64 => f64::simulate(problem, &self.config),
+            Precision::F32 => f32::simulate(problem, &self.config),
+        }
+    }
+}
