@@ -166,3 +166,37 @@ fn explain_warns_near_a_resonance() {
     let out = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
     assert!(out.contains("forced resonance n = 1"), "{out}");
 }
+
+#[test]
+fn engine_csv_carries_drift_and_the_rope_its_slack_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/slack-string.toml");
+    solidpend()
+        .arg("run")
+        .arg(&scenario)
+        .args(["--solvers", "rapier-rope,rapier-distance", "--out"])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let folder = dir.path().join("slack-string");
+    let (header, _) = read_csv(&folder.join("rapier-distance.csv"));
+    assert_eq!(
+        header,
+        ["t", "theta", "phi", "theta_dot", "phi_dot", "drift"]
+    );
+    let (header, rows) = read_csv(&folder.join("rapier-rope.csv"));
+    assert_eq!(
+        header,
+        [
+            "t",
+            "theta",
+            "phi",
+            "theta_dot",
+            "phi_dot",
+            "drift",
+            "slack"
+        ]
+    );
+    assert!(rows.iter().all(|r| r[6] == 0.0 || r[6] == 1.0));
+    assert!(!folder.join("rk4.csv").exists());
+}

@@ -6,6 +6,7 @@
 mod cli;
 mod closed_form;
 mod convergence;
+mod engine;
 mod helpers;
 mod model;
 mod periodic;

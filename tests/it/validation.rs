@@ -316,3 +316,46 @@ fn a_periodic_orbit_at_a_resonance_is_refused_naming_it() {
         .replacen("omega = 2.0", "omega = 3.1320919526731652", 1);
     check(&text, "initial.from", "forced resonance is n = 1");
 }
+
+#[test]
+fn engine_settings_are_checked() {
+    let with = |rapier: &str| replace("rk4 = { dt = 1e-3 }", &format!("rapier = {{ {rapier} }}"));
+    check(&with("dt = 0.03"), "solvers.rapier.dt", "whole number");
+    check(&with("dt = -1e-3"), "solvers.rapier.dt", "> 0");
+    check(
+        &with("dt = 1e-3, substeps = 0"),
+        "solvers.rapier.substeps",
+        "from 1 to",
+    );
+    check(
+        &with("dt = 1e-3, precision = \"f16\""),
+        "solvers.rapier.precision",
+        "f32",
+    );
+    check(
+        &with("dt = 1e-3, strings = [\"chain\"]"),
+        "solvers.rapier.strings[0]",
+        "one of",
+    );
+    check(
+        &with("dt = 1e-3, strings = [\"rope\", \"rope\"]"),
+        "solvers.rapier.strings[1]",
+        "twice",
+    );
+    check(
+        &with("dt = 1e-3, strings = []"),
+        "solvers.rapier.strings",
+        "at least one",
+    );
+    check(
+        &with("dt = 1e-3, stiffness = 1e9"),
+        "solvers.rapier",
+        "stiffness",
+    );
+    check_with_args(
+        &with("dt = 1e-3"),
+        &["--solvers", "rapier-rope"],
+        "rapier-rope",
+        "does not configure",
+    );
+}

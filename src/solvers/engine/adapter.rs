@@ -360,11 +360,12 @@ fn step(rig: &mut Rig, p: &Params, t: f64, t_next: f64) {
     rig.world.step();
 }
 
-/// Whether the string joint carried no force in the last step (a slack rope).
+/// Whether the rope carried no force in the last step: the impulse of its max-distance limit
+/// (the rope joint's only constraint, on the coupled linear axes) is zero.
 fn is_slack(rig: &Rig) -> bool {
     rig.joint
         .and_then(|h| rig.world.impulse_joints.get(h))
-        .is_some_and(|j| j.impulses.to_array().iter().all(|&i| i == 0.0))
+        .is_some_and(|j| j.data.limits[JointAxis::LinX as usize].impulse <= 0.0)
 }
 
 /// Regression tests documenting rapier 0.36.1's kinematic-multibody-root defect, run for both

@@ -1,0 +1,321 @@
+//! The rapier2d engine against the reference: first-order convergence of each string
+//! formulation, the f32 error floor, the distance joint's second-order drift and the
+//! multibody's exact length, energy with a fixed anchor, the rope going slack when the exact
+//! model's tension turns negative, and rapier's own mass properties for a shape.
+
+use solidpend::model::diagnostics;
+use solidpend::run;
+use solidpend::scenario::Scenario;
+use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
+use solidpend::solvers::{self, Problem, SolverSpec, TimeGrid, Tolerances, Trajectory};
+
+use crate::helpers::shipped;
+
+const REFERENCE: SolverSpec = SolverSpec::Reference(Tolerances {
+    rtol: 1e-12,
+    atol: 1e-14,
+});
+
+fn engine(dt_s: f64, string: StringModel, precision: Precision) -> SolverSpec {
+    SolverSpec::Engine(EngineConfig {
+        dt_s,
+        substeps: 4,
+        string,
+        precision,
+    })
+}
+
+/// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
+/// `sample` s (a whole multiple of every dt used), reference first.
+fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) -> Vec<Trajectory> {
+    let initial = match scenario.initial {
+        solidpend::scenario::Initial::State { state } => state,
+        solidpend::scenario::Initial::Periodic => {
+            solidpend::periodic::find(&scenario.params, &scenario.groups)
+                .unwrap()
+                .initial
+        }
+    };
+    let problem = Problem {
+        params: &scenario.params,
+        groups: &scenario.groups,
+        body: &scenario.body,
+        initial,
+        grid: TimeGrid {
+            sample_s: sample,
+            n_intervals: (seconds / sample).round() as usize,
+        },
+    };
+    specs
+        .iter()
+        .map(|s| solvers::run(s, &problem).unwrap())
+        .collect()
+}
+
+/// max over samples of the larger of |theta| and |phi| errors.
+fn angle_error(reference: &Trajectory, other: &Trajectory) -> f64 {
+    reference
+        .states
+        .iter()
+        .zip(&other.states)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0, f64::max)
+}
+
+fn max_abs_column(t: &Trajectory, name: &str) -> f64 {
+    let c = t.columns.iter().find(|c| c.name == name).unwrap();
+    c.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+const STRINGS: [StringModel; 3] = [
+    StringModel::Distance,
+    StringModel::Rope,
+    StringModel::Multibody,
+];
+
+fn sci(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:.3e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Observed orders between successive halvings of dt.
+fn orders(errors: &[f64]) -> Vec<f64> {
+    errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+#[test]
+fn every_formulation_converges_at_first_order() {
+    // moderate.toml over 60 s at dt = 4e-3, 2e-3, 1e-3 with 4 substeps (sampled every 0.04 s,
+    // a multiple of each dt). Measured orders: distance 1.14, 1.07; rope 0.99, 1.00;
+    // multibody 1.01, 1.01 (notes/rapier.md: order 1).
+    let sc = shipped("moderate");
+    for string in STRINGS {
+        let specs: Vec<_> = std::iter::once(REFERENCE)
+            .chain([4e-3, 2e-3, 1e-3].map(|dt| engine(dt, string, Precision::F64)))
+            .collect();
+        let t = runs(&sc, 60.0, 0.04, &specs);
+        let errors: Vec<f64> = t[1..].iter().map(|x| angle_error(&t[0], x)).collect();
+        eprintln!(
+            "{string:?}: max angle errors {}, orders {:.3?}",
+            sci(&errors),
+            orders(&errors)
+        );
+        for order in orders(&errors) {
+            assert!(
+                (0.85..1.25).contains(&order),
+                "{string:?}: observed order {order}"
+            );
+        }
+        // At dt = 1e-3 the measured errors are 1.52e-5 (distance; notes/rapier.md: 1.5e-5),
+        // 1.73e-4 (rope), 8.0e-5 (multibody) rad; the bounds are 2x those.
+        let bound = match string {
+            StringModel::Distance => 3e-5,
+            StringModel::Rope => 3.5e-4,
+            StringModel::Multibody => 1.6e-4,
+        };
+        assert!(
+            errors[2] < bound,
+            "{string:?} at dt = 1e-3: {} rad",
+            errors[2]
+        );
+    }
+}
+
+#[test]
+fn distance_drift_is_second_order_and_multibody_drift_is_zero() {
+    let sc = shipped("moderate");
+    let dts = [4e-3, 2e-3, 1e-3];
+    let distance = runs(
+        &sc,
+        60.0,
+        0.04,
+        &dts.map(|dt| engine(dt, StringModel::Distance, Precision::F64)),
+    );
+    let drift: Vec<f64> = distance
+        .iter()
+        .map(|t| max_abs_column(t, "drift"))
+        .collect();
+    eprintln!(
+        "distance drift {}, orders {:.3?}",
+        sci(&drift),
+        orders(&drift)
+    );
+    // Measured 5.85e-7, 1.46e-7, 3.66e-8 m: orders 2.00 and 2.00.
+    for order in orders(&drift) {
+        assert!((order - 2.0).abs() < 0.1, "drift order {order}");
+    }
+    let multibody = runs(
+        &sc,
+        60.0,
+        0.04,
+        &[engine(1e-3, StringModel::Multibody, Precision::F64)],
+    );
+    // Reduced coordinates hold the length by construction; what is left is rounding of l.
+    assert!(max_abs_column(&multibody[0], "drift") < 1e-14);
+}
+
+#[test]
+fn f32_stops_improving_below_a_millisecond() {
+    // Distance joint on moderate.toml: f64 keeps halving its error with dt, while f32 reaches
+    // its floor near dt = 1e-3 and then gets worse (measured: f32 3.5e-5, 1.9e-5, 3.6e-5,
+    // 6.5e-5 rad at dt = 2e-3 .. 2.5e-4; f64 3.2e-5, 1.5e-5, 7.4e-6, 3.7e-6).
+    let sc = shipped("moderate");
+    let dts = [2e-3, 1e-3, 5e-4, 2.5e-4];
+    let specs: Vec<_> = std::iter::once(REFERENCE)
+        .chain(dts.iter().flat_map(|&dt| {
+            [Precision::F32, Precision::F64].map(|p| engine(dt, StringModel::Distance, p))
+        }))
+        .collect();
+    let t = runs(&sc, 60.0, 0.04, &specs);
+    let e: Vec<f64> = t[1..].iter().map(|x| angle_error(&t[0], x)).collect();
+    let (f32e, f64e): (Vec<f64>, Vec<f64>) = (
+        e.iter().step_by(2).copied().collect(),
+        e.iter().skip(1).step_by(2).copied().collect(),
+    );
+    eprintln!("f32 {}\nf64 {}", sci(&f32e), sci(&f64e));
+    for w in f64e.windows(2) {
+        assert!(w[0] / w[1] > 1.7, "f64 stopped improving: {f64e:?}");
+    }
+    // Above 1e-3 both precisions improve alike; below it f32 does not improve at all.
+    assert!(f32e[0] / f32e[1] > 1.5, "{f32e:?}");
+    assert!(
+        f32e[2] >= f32e[1] && f32e[3] >= f32e[1],
+        "f32 kept improving below 1e-3: {f32e:?}"
+    );
+    // The floor sits well above what f64 reaches at the same step.
+    assert!(f32e[3] > 10.0 * f64e[3]);
+}
+
+#[test]
+fn energy_with_a_fixed_anchor_has_the_engines_first_order_error() {
+    // With a = b = 0 the energy is conserved; the engine's energy error must shrink in
+    // proportion to dt. Measured relative drifts over 60 s at dt = 2e-3, 1e-3, 5e-4: distance
+    // 8.4e-5, 4.2e-5, 2.1e-5; rope 9.7e-3, 5.6e-3, 3.0e-3; multibody 7.8e-4, 3.9e-4, 2.0e-4.
+    let sc = shipped("fixed-anchor");
+    let p = sc.params;
+    for string in STRINGS {
+        let t = runs(
+            &sc,
+            60.0,
+            0.04,
+            &[2e-3, 1e-3, 5e-4].map(|dt| engine(dt, string, Precision::F64)),
+        );
+        let drifts: Vec<f64> = t
+            .iter()
+            .map(|tr| {
+                let e0 = diagnostics::energy(&p, 0.0, &tr.states[0]);
+                tr.t.iter()
+                    .zip(&tr.states)
+                    .map(|(&tt, x)| (diagnostics::energy(&p, tt, x) - e0).abs())
+                    .fold(0.0, f64::max)
+                    / e0.abs()
+            })
+            .collect();
+        eprintln!(
+            "{string:?}: relative energy drift {}, orders {:.3?}",
+            sci(&drifts),
+            orders(&drifts)
+        );
+        for order in orders(&drifts) {
+            // First order; the rope's measured orders are 0.79 and 0.88.
+            assert!(
+                (0.7..1.2).contains(&order),
+                "{string:?}: energy error order {order}"
+            );
+        }
+    }
+}
+
+/// The first sample time at which a 0/1 column is 1.
+fn first_flag(t: &Trajectory, name: &str) -> Option<f64> {
+    let c = t.columns.iter().find(|c| c.name == name)?;
+    c.values.iter().position(|&v| v > 0.0).map(|k| t.t[k])
+}
+
+#[test]
+fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
+    // slack-string.toml: b w^2 = 14.4 m/s^2 > g, so near the top of the anchor's path the
+    // exact model's tension goes negative; rapier's rope (1 substep, see the scenario) must
+    // slacken at the same time, while distance and rope agree as long as the string is taut.
+    let prepared = run::prepare(shipped("slack-string"), None).unwrap();
+    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
+    let by_id = |id: &str| {
+        &outcome
+            .runs
+            .iter()
+            .find(|r| r.spec.id() == id)
+            .unwrap()
+            .trajectory
+    };
+    let (reference, distance, rope) = (
+        by_id("reference"),
+        by_id("rapier-distance"),
+        by_id("rapier-rope"),
+    );
+    let t_model =
+        solidpend::warnings::first_slack_time(reference).expect("the model predicts slack");
+    let t_rope = first_flag(rope, "slack").expect("the rope slackens");
+    let dt = 1e-3;
+    eprintln!("model tension < 0 first at {t_model} s, rope slack first at {t_rope} s");
+    // Measured: 0.197 s and 0.198 s, one engine step apart.
+    assert!((t_rope - t_model).abs() <= 3.0 * dt + 1e-12);
+
+    let gap = |from: f64, to: f64| {
+        distance
+            .t
+            .iter()
+            .zip(distance.states.iter().zip(&rope.states))
+            .filter(|(t, _)| (from..to).contains(*t))
+            .map(|(_, (a, b))| (a[0] - b[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    let taut = gap(0.0, t_model);
+    let after = gap(t_model, 2.0);
+    eprintln!("max |theta_rope - theta_distance|: {taut:.3e} while taut, {after:.3e} after");
+    // While taut they differ by their own first-order errors (measured 3.8e-5 rad at one
+    // substep); once the string slackens the rope's motion is another one (measured 1.16 rad).
+    assert!(taut < 1e-4, "{taut}");
+    assert!(after > 100.0 * taut, "{after}");
+}
+
+#[test]
+fn a_shape_body_moves_like_its_mass_properties() {
+    // plate-shape.toml's plate is a collider whose mass properties rapier computes itself; the
+    // same run with parry2d's m, J and h given directly must agree to rounding, so rapier's mass
+    // computation and the model's agree.
+    // A triangle hung from a vertex is also checked: its collider must be rotated and offset so
+    // that C lies straight below O2 at phi = 0.
+    let triangle = Scenario::parse(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenarios/plate-shape.toml"
+        ))
+        .unwrap()
+        .replace("kind = \"cuboid\"", "kind = \"polygon\"")
+        .replace(
+            "half_extents = [0.1, 0.5]   # m",
+            "points = [[0.0, 0.0], [0.6, 0.1], [0.2, 0.5]]",
+        )
+        .replace("attach = [0.0, 0.5]", "attach = [0.6, 0.1]"),
+        "triangle.toml",
+        Some("triangle"),
+    )
+    .unwrap();
+    for shape in [shipped("plate-shape"), triangle] {
+        let mut direct = shape.clone();
+        direct.body = solidpend::scenario::Body::MassProperties;
+        let spec = [engine(1e-3, StringModel::Distance, Precision::F64)];
+        let a = &runs(&shape, 10.0, 0.05, &spec)[0];
+        let b = &runs(&direct, 10.0, 0.05, &spec)[0];
+        let diff = angle_error(a, b);
+        eprintln!(
+            "{}: shape collider vs mass properties: {diff:.3e} rad",
+            shape.name
+        );
+        // Measured 0 (plate) and below 1e-12 rad (triangle): the same numbers, summed in
+        // another order. A misplaced or missing collider gives O(1) differences.
+        assert!(diff < 1e-9, "{diff}");
+    }
+}
