@@ -1,6 +1,8 @@
 //! Cost benchmarks (criterion): one RK4 step of the exact equations (the brief's target is an
 //! allocation-free step of about 0.1 us), one right-hand side of the paper's ODE, a whole
-//! `rk4` and `reference` run of the default scenario, and the Newton shooting for its orbit.
+//! `rk4` and `reference` run of the default scenario, the Newton shooting for its orbit, and
+//! 1000 engine steps (1 s at dt = 1e-3, 4 substeps) of `moderate.toml` for every string
+//! formulation and precision: the engine's cost per step is the reported time / 1000.
 
 use std::hint::black_box;
 
@@ -8,8 +10,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 use solidpend::periodic;
 use solidpend::scenario::Scenario;
+use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
 use solidpend::solvers::system::{ExactSystem, OdeSystem, PaperSystem};
-use solidpend::solvers::{self, Problem, rk4};
+use solidpend::solvers::{self, Problem, SolverSpec, TimeGrid, rk4};
 
 fn benches(c: &mut Criterion) {
     let sc = Scenario::embedded_default();
@@ -44,6 +47,43 @@ fn benches(c: &mut Criterion) {
     group.bench_function("periodic orbit", |b| {
         b.iter(|| periodic::find(&p, &sc.groups).unwrap())
     });
+    group.finish();
+
+    let moderate = Scenario::parse(
+        include_str!("../scenarios/moderate.toml"),
+        "moderate.toml",
+        Some("moderate"),
+    )
+    .unwrap();
+    let problem = Problem {
+        params: &moderate.params,
+        groups: &moderate.groups,
+        body: &moderate.body,
+        initial: [0.05, 0.05, 0.0, 0.0],
+        grid: TimeGrid {
+            sample_s: 0.05,
+            n_intervals: 20,
+        },
+    };
+    let mut group = c.benchmark_group("engine, 1000 steps");
+    group.sample_size(20);
+    for string in [
+        StringModel::Distance,
+        StringModel::Rope,
+        StringModel::Multibody,
+    ] {
+        for precision in [Precision::F64, Precision::F32] {
+            let spec = SolverSpec::Engine(EngineConfig {
+                dt_s: 1e-3,
+                substeps: 4,
+                string,
+                precision,
+            });
+            group.bench_function(format!("{string:?} {precision:?}"), |b| {
+                b.iter(|| solvers::run(&spec, &problem).unwrap())
+            });
+        }
+    }
     group.finish();
 }
 

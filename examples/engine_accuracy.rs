@@ -1,0 +1,60 @@
+//! Prints the engine accuracy table of the rapier issue: for `moderate.toml` and
+//! `paper-h50.toml` (over each scenario's own duration, sampled every 0.05 s), the max theta and
+//! phi errors of every string formulation and precision against the reference at
+//! dt = 1/60, 1/240, 1/1000, 1/4000 s (4 substeps), and the wall time per engine step.
+//!
+//! Run with `cargo run --release --example engine_accuracy`.
+
+use std::path::Path;
+
+use solidpend::run;
+use solidpend::scenario::Scenario;
+use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
+use solidpend::solvers::{self, Problem, SolverSpec};
+
+fn main() {
+    let dts = [1.0 / 60.0, 1.0 / 240.0, 1.0 / 1000.0, 1.0 / 4000.0];
+    println!(
+        "| scenario | string | precision | dt | max theta error (rad) | max phi error (rad) | us/step |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for name in ["moderate", "paper-h50"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
+        let scenario = Scenario::load(&path).unwrap();
+        let prepared = run::prepare(scenario, Some(&[])).unwrap();
+        let sc = &prepared.scenario;
+        let problem = Problem {
+            params: &sc.params,
+            groups: &sc.groups,
+            body: &sc.body,
+            initial: prepared.initial,
+            grid: sc.time,
+        };
+        let reference = solvers::run(&sc.solvers[0], &problem).unwrap();
+        for string in [
+            StringModel::Distance,
+            StringModel::Rope,
+            StringModel::Multibody,
+        ] {
+            for precision in [Precision::F64, Precision::F32] {
+                for dt in dts {
+                    let spec = SolverSpec::Engine(EngineConfig {
+                        dt_s: dt,
+                        substeps: 4,
+                        string,
+                        precision,
+                    });
+                    let t = solvers::run(&spec, &problem).unwrap();
+                    let e = solidpend::compare::against(&reference, &t);
+                    println!(
+                        "| {name} | {string:?} | {precision:?} | 1/{:.0} | {:.2e} | {:.2e} | {:.2} |",
+                        1.0 / dt,
+                        e.0[0].max_abs,
+                        e.0[1].max_abs,
+                        1e6 * t.cost.wall_s / t.cost.steps as f64
+                    );
+                }
+            }
+        }
+    }
+}
