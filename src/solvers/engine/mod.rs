@@ -10,7 +10,8 @@
 //!
 //! The `multibody` formulation runs in the anchor's frame: rapier 0.36.1 cannot drive a
 //! kinematic multibody root (the root never moves, and with a fixed anchor the free period
-//! comes out wrong; `f64::tests` documents it), so the root is fixed and the anchor's
+//! comes out wrong), and prescribed kinematic joints move the anchor without the pendulum
+//! feeling it; the adapter's tests document both. So the root is fixed and the anchor's
 //! acceleration, taken at mid-step, is folded into gravity.
 
 mod f32;
