@@ -230,7 +230,7 @@ fn run_text(outcome: &Outcome, dir: &std::path::Path) -> String {
             r.spec.id(),
             c.wall_s,
             c.steps,
-            c.rhs_evals,
+            c.rhs_evals.map_or("-".to_string(), |n| n.to_string()),
             errs
         );
     }

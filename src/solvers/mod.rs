@@ -131,8 +131,8 @@ pub struct Cost {
     pub wall_s: f64,
     /// Integration steps taken (accepted and rejected for adaptive solvers).
     pub steps: u64,
-    /// Right-hand-side evaluations.
-    pub rhs_evals: u64,
+    /// Right-hand-side evaluations; `None` for the engine, which evaluates no equations.
+    pub rhs_evals: Option<u64>,
 }
 
 /// A solver's result on the common grid.

@@ -36,7 +36,7 @@ impl Solver for Reference {
         let cost = Cost {
             wall_s: 0.0,
             steps: dense.steps,
-            rhs_evals: dense.rhs_evals,
+            rhs_evals: Some(dense.rhs_evals),
         };
         Ok(from_augmented(problem.params, t, &dense.states, cost))
     }

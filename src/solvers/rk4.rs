@@ -93,7 +93,7 @@ pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
     let cost = Cost {
         wall_s: 0.0,
         steps,
-        rhs_evals: 4 * steps,
+        rhs_evals: Some(4 * steps),
     };
     Ok(from_augmented(problem.params, t, &ys, cost))
 }

@@ -236,7 +236,7 @@ fn first_flag(t: &Trajectory, name: &str) -> Option<f64> {
 
 #[test]
 fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
-    // slack-string.toml: b w^2 = 14.4 m/s^2 > g, so near the top of the anchor's path the
+    // slack-string.toml: b w^2 = 16.9 m/s^2 > g, so near the top of the anchor's path the
     // exact model's tension goes negative; rapier's rope (1 substep, see the scenario) must
     // slacken at the same time, while distance and rope agree as long as the string is taut.
     let prepared = run::prepare(shipped("slack-string"), None).unwrap();
@@ -259,7 +259,7 @@ fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
     let t_rope = first_flag(rope, "slack").expect("the rope slackens");
     let dt = 1e-3;
     eprintln!("model tension < 0 first at {t_model} s, rope slack first at {t_rope} s");
-    // Measured: 0.197 s and 0.198 s, one engine step apart.
+    // Measured: 0.172 s and 0.173 s, one engine step apart.
     assert!((t_rope - t_model).abs() <= 3.0 * dt + 1e-12);
 
     let gap = |from: f64, to: f64| {
@@ -274,8 +274,8 @@ fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
     let taut = gap(0.0, t_model);
     let after = gap(t_model, 2.0);
     eprintln!("max |theta_rope - theta_distance|: {taut:.3e} while taut, {after:.3e} after");
-    // While taut they differ by their own first-order errors (measured 3.8e-5 rad at one
-    // substep); once the string slackens the rope's motion is another one (measured 1.16 rad).
+    // While taut they differ by their own first-order errors (measured 3.6e-5 rad at one
+    // substep); once the string slackens the rope's motion is another one (measured 0.84 rad).
     assert!(taut < 1e-4, "{taut}");
     assert!(after > 100.0 * taut, "{after}");
 }

@@ -340,7 +340,7 @@ pub fn simulate(problem: &Problem, config: &EngineConfig) -> Result<Trajectory, 
         cost: Cost {
             wall_s: 0.0,
             steps: k,
-            rhs_evals: 0,
+            rhs_evals: None,
         },
     })
 }
