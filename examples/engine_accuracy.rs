@@ -10,7 +10,7 @@ use std::path::Path;
 use solidpend::run;
 use solidpend::scenario::Scenario;
 use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
-use solidpend::solvers::{self, Problem, SolverSpec};
+use solidpend::solvers::{self, SolverSpec};
 
 fn main() {
     let dts = [1.0 / 60.0, 1.0 / 240.0, 1.0 / 1000.0, 1.0 / 4000.0];
@@ -22,15 +22,8 @@ fn main() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
         let scenario = Scenario::load(&path).unwrap();
         let prepared = run::prepare(scenario, Some(&[])).unwrap();
-        let sc = &prepared.scenario;
-        let problem = Problem {
-            params: &sc.params,
-            groups: &sc.groups,
-            body: &sc.body,
-            initial: prepared.initial,
-            grid: sc.time,
-        };
-        let reference = solvers::run(&sc.solvers[0], &problem).unwrap();
+        let problem = prepared.problem();
+        let reference = solvers::run(&prepared.scenario.solvers[0], &problem).unwrap();
         for string in [
             StringModel::Distance,
             StringModel::Rope,

@@ -24,6 +24,20 @@ pub struct Prepared {
     pub warnings: Vec<Warning>,
 }
 
+impl Prepared {
+    /// What every solver of this scenario is given.
+    pub fn problem(&self) -> Problem<'_> {
+        let sc = &self.scenario;
+        Problem {
+            params: &sc.params,
+            groups: &sc.groups,
+            body: &sc.body,
+            initial: self.initial,
+            grid: sc.time,
+        }
+    }
+}
+
 /// One solver's result and its comparison with the reference (`None` for the reference).
 #[derive(Clone, Debug)]
 pub struct SolverRun {
@@ -115,14 +129,7 @@ fn select(
 
 /// Runs every selected solver; `on_solver` is called with each id before it starts.
 pub fn execute(prepared: Prepared, on_solver: &mut dyn FnMut(&str)) -> Result<Outcome, SolveError> {
-    let sc = &prepared.scenario;
-    let problem = Problem {
-        params: &sc.params,
-        groups: &sc.groups,
-        body: &sc.body,
-        initial: prepared.initial,
-        grid: sc.time,
-    };
+    let problem = prepared.problem();
     let mut runs: Vec<SolverRun> = Vec::with_capacity(prepared.specs.len());
     for spec in &prepared.specs {
         on_solver(spec.id());
