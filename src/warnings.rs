@@ -90,8 +90,10 @@ pub fn slack_warning(solver: &str, trajectory: &Trajectory) -> Option<Warning> {
     first_slack_time(trajectory).map(|t| Warning {
         code: "string-slack",
         message: format!(
-            "{solver}: the string tension first goes negative at t = {t} s; a real string would \
-             go slack there and the taut-string model no longer describes it"
+            "{solver}: the string tension first goes negative at t = {} s; a real string would \
+             go slack there and the taut-string model no longer describes it",
+            // Sample times are k * sample; rounding to the nanosecond drops the 1e-17 noise.
+            (t * 1e9).round() / 1e9
         ),
     })
 }

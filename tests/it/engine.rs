@@ -319,3 +319,31 @@ fn a_shape_body_moves_like_its_mass_properties() {
         assert!(diff < 1e-9, "{diff}");
     }
 }
+
+#[test]
+fn the_engine_reads_back_its_initial_state() {
+    // The first sample is read before any step, when rapier has not yet computed the body's
+    // mass properties: the state must still come back as given, rates included (paper-h200's
+    // orbit has phi_dot = -1.4e-3 rad/s and h = 200 m, so a wrong C shows as 0.29 rad/s).
+    let sc = shipped("paper-h200");
+    for string in STRINGS {
+        for precision in [Precision::F64, Precision::F32] {
+            let t = &runs(&sc, 1.0, 0.05, &[engine(1e-3, string, precision)])[0];
+            let x0 = solidpend::periodic::find(&sc.params, &sc.groups)
+                .unwrap()
+                .initial;
+            let tol = match precision {
+                // Rounding of 200 m positions and rates: 1e-12 in f64, 1e-4 relative in f32.
+                Precision::F64 => 1e-12,
+                Precision::F32 => 1e-6,
+            };
+            for i in 0..4 {
+                assert!(
+                    (t.states[0][i] - x0[i]).abs() < tol,
+                    "{string:?} {precision:?}: {:?} vs {x0:?}",
+                    t.states[0]
+                );
+            }
+        }
+    }
+}
