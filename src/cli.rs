@@ -241,7 +241,7 @@ fn run_text(outcome: &Outcome, dir: &std::path::Path) -> String {
 fn explain(sc: &Scenario, format: Format) -> String {
     let gr = &sc.groups;
     let p = &sc.params;
-    let warnings = warnings::model_warnings(p, gr);
+    let warnings = warnings::scenario_warnings(sc);
     if format == Format::Json {
         let v = json!({
             "scenario": sc,
@@ -294,6 +294,7 @@ fn explain(sc: &Scenario, format: Format) -> String {
     );
     let initial = match sc.initial {
         Initial::Periodic => "the exact periodic orbit (Newton shooting)".to_string(),
+        Initial::Series { series } => format!("the {} series at t = 0", series.name()),
         Initial::State { state } => format!("{state:?}"),
     };
     let _ = writeln!(s, "initial state: {initial}");

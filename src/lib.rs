@@ -3,7 +3,7 @@
 //!
 //! The data flow is one way: [`scenario`] (TOML) -> [`model`] (parameters, equations) ->
 //! [`solvers`] (trajectories on one time grid) -> [`compare`] (metrics) -> [`output`] (CSV,
-//! JSON). [`periodic`] finds the exact periodic orbit the comparisons start from; [`run`] ties
+//! JSON). [`series`] holds the paper's analytic series and a valid expansion; [`periodic`] finds the exact periodic orbit the comparisons start from; [`run`] ties
 //! the stages together for the command line.
 
 pub mod compare;
@@ -13,5 +13,6 @@ pub mod output;
 pub mod periodic;
 pub mod run;
 pub mod scenario;
+pub mod series;
 pub mod solvers;
 pub mod warnings;

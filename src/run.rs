@@ -82,8 +82,14 @@ pub fn prepare(scenario: Scenario, selection: Option<&[String]>) -> Result<Prepa
             })?;
             (orbit.initial, Some(orbit))
         }
+        Initial::Series { series } => (
+            series
+                .harmonics(&scenario.params, &scenario.groups)
+                .state(scenario.params.omega, 0.0),
+            None,
+        ),
     };
-    let warnings = warnings::model_warnings(&scenario.params, &scenario.groups);
+    let warnings = warnings::scenario_warnings(&scenario);
     Ok(Prepared {
         scenario,
         initial,

@@ -1,10 +1,13 @@
 //! Warnings a user must see before trusting a comparison: closeness to a forced resonance or a
-//! parametric tongue, a nearly degenerate inertia split, and a string that would go slack.
+//! parametric tongue, a nearly degenerate inertia split, a string that would go slack, and a
+//! series used outside its domain (amplitude, mu, the paper's eq. 25).
 //! `explain` prints the model ones; `run` adds the trajectory ones; all go into summary.json.
 
 use serde::Serialize;
 
 use crate::model::{Groups, Params};
+use crate::scenario::Scenario;
+use crate::series::Variant;
 use crate::solvers::Trajectory;
 
 /// A mode within this distance (in units of w) of an integer n is "near" the resonance
@@ -17,12 +20,112 @@ pub const RESONANCE_WARN: f64 = 0.05;
 pub const TONGUE_WARN: f64 = 0.05;
 /// Above this mu, det M = 1 - mu cos^2 can approach zero and the equations turn stiff.
 pub const MU_WARN: f64 = 0.99;
+/// The small-forcing expansion is measured accurate (1e-8 relative at order 3) for responses
+/// below about 0.05 rad (`notes/series.md`).
+pub const SMALL_FORCING_AMPLITUDE: f64 = 0.05;
+/// The corrected series is the small-mu expansion of the valid solution; above this mu its
+/// leading-order error is no longer small.
+pub const CORRECTED_MU: f64 = 0.1;
 
 /// One warning: a stable machine-readable code and a sentence with its numbers.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Warning {
     pub code: &'static str,
     pub message: String,
+}
+
+/// Every warning that follows from the scenario itself: the model's and its series'.
+pub fn scenario_warnings(sc: &Scenario) -> Vec<Warning> {
+    let mut out = model_warnings(&sc.params, &sc.groups);
+    out.extend(series_warnings(
+        &sc.params,
+        &sc.groups,
+        &sc.series_variants(),
+    ));
+    out
+}
+
+/// The paper's claimed domain, eq. (25): gamma -> 0, omega_n -> inf, Omega -> 0, delta -> 0,
+/// sigma -> 0, eps -> inf, read as these bounds (each a condition and its text).
+fn eq25_failures(gr: &Groups) -> Vec<String> {
+    let checks = [
+        (gr.eps >= 10.0, format!("eps = {:.3} (wants >= 10)", gr.eps)),
+        (
+            gr.gamma <= 0.01,
+            format!("gamma = {:.3e} (wants <= 0.01)", gr.gamma),
+        ),
+        (
+            gr.omega_n() >= 3.0,
+            format!("omega_n = {:.3} (wants >= 3)", gr.omega_n()),
+        ),
+        (
+            gr.big_omega() <= 1.0,
+            format!("Omega = {:.3} (wants <= 1)", gr.big_omega()),
+        ),
+        (
+            gr.delta <= 0.05,
+            format!("delta = {:.3e} (wants <= 0.05)", gr.delta),
+        ),
+        (
+            gr.sigma <= 0.05,
+            format!("sigma = {:.3e} (wants <= 0.05)", gr.sigma),
+        ),
+    ];
+    checks
+        .into_iter()
+        .filter(|(ok, _)| !ok)
+        .map(|(_, s)| s)
+        .collect()
+}
+
+/// Warnings about the series this scenario uses, as solvers or as its initial state.
+pub fn series_warnings(p: &Params, gr: &Groups, variants: &[Variant]) -> Vec<Warning> {
+    let mut out = Vec::new();
+    for v in variants {
+        match v {
+            Variant::SmallForcing { .. } => {
+                let amplitude = v.harmonics(p, gr).amplitude_bound();
+                if amplitude > SMALL_FORCING_AMPLITUDE {
+                    out.push(Warning {
+                        code: "series-amplitude",
+                        message: format!(
+                            "series-small-forcing: the response amplitude is up to {amplitude:.3} \
+                             rad, above the {SMALL_FORCING_AMPLITUDE} rad where the expansion is \
+                             accurate"
+                        ),
+                    });
+                }
+            }
+            Variant::Corrected => {
+                if gr.mu > CORRECTED_MU {
+                    out.push(Warning {
+                        code: "series-mu",
+                        message: format!(
+                            "series-corrected: mu = {:.3} is not small (> {CORRECTED_MU}); the \
+                             corrected series is the small-mu expansion and is right at leading \
+                             order only",
+                            gr.mu
+                        ),
+                    });
+                }
+            }
+            Variant::Printed => {}
+        }
+        if matches!(v, Variant::Printed | Variant::Corrected) {
+            let failures = eq25_failures(gr);
+            if !failures.is_empty() {
+                out.push(Warning {
+                    code: "series-domain",
+                    message: format!(
+                        "series-{}: outside the paper's claimed domain, eq. (25): {}",
+                        v.name(),
+                        failures.join(", ")
+                    ),
+                });
+            }
+        }
+    }
+    out
 }
 
 /// Warnings that follow from the parameters alone.

@@ -5,6 +5,7 @@
 
 mod body;
 mod raw;
+mod series;
 mod shape;
 mod validate;
 
@@ -42,6 +43,26 @@ pub struct Scenario {
     pub solvers: Vec<SolverSpec>,
 }
 
+impl Scenario {
+    /// Every series variant this scenario uses, as a solver or as its initial state.
+    pub fn series_variants(&self) -> Vec<crate::series::Variant> {
+        let mut out: Vec<_> = self
+            .solvers
+            .iter()
+            .filter_map(|s| match s {
+                SolverSpec::Series(v) => Some(*v),
+                _ => None,
+            })
+            .collect();
+        if let Initial::Series { series } = self.initial
+            && !out.contains(&series)
+        {
+            out.push(series);
+        }
+        out
+    }
+}
+
 /// How the body's mass properties were given.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "given", rename_all = "kebab-case")]
@@ -60,6 +81,8 @@ pub enum Initial {
     State { state: State },
     /// The exact periodic orbit, found by Newton shooting.
     Periodic,
+    /// The state of this series at t = 0.
+    Series { series: crate::series::Variant },
 }
 
 impl Scenario {

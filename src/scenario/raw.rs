@@ -77,6 +77,15 @@ pub struct RawSolvers {
     #[serde(rename = "paper-ode")]
     pub paper_ode: Option<RawFixedStep>,
     pub rapier: Option<RawRapier>,
+    pub series: Option<RawSeries>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSeries {
+    pub variants: Option<Vec<String>>,
+    pub order: Option<i64>,
+    pub min_denominator: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -6,6 +6,7 @@ use std::fmt::Display;
 
 use super::body::body;
 use super::raw::{RawFixedStep, RawInitial, RawRapier, RawScenario, RawSolvers};
+use super::series;
 use super::{Initial, Scenario};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
@@ -99,7 +100,8 @@ pub(super) fn validate(
     let a = c.non_negative("anchor.a", raw.anchor.a)?;
     let b = c.non_negative("anchor.b", raw.anchor.b)?;
     let omega = c.positive("anchor.omega", raw.anchor.omega)?;
-    let initial = initial(&c, raw.initial)?;
+    let series_config = series::config(&c, raw.solvers.as_ref().and_then(|s| s.series.as_ref()))?;
+    let initial = initial(&c, raw.initial, series_config.order)?;
 
     let duration = c.positive("time.duration", raw.time.duration)?;
     let sample = c.positive("time.sample", raw.time.sample)?;
@@ -134,7 +136,13 @@ pub(super) fn validate(
         sample_s: sample,
         n_intervals: n_intervals as usize,
     };
-    let solvers = solvers(&c, raw.solvers, time)?;
+    let mut solvers = solvers(&c, raw.solvers, time)?;
+    solvers.extend(
+        series_config
+            .variants
+            .iter()
+            .map(|v| SolverSpec::Series(*v)),
+    );
 
     let params = Params {
         g,
@@ -146,11 +154,13 @@ pub(super) fn validate(
         b,
         omega,
     };
+    let groups = Groups::new(&params);
+    series::guard(&c, &groups, &series_config, &initial)?;
     Ok(Scenario {
         name,
         description: raw.description,
         source: file.to_string(),
-        groups: Groups::new(&params),
+        groups,
         params,
         body,
         initial,
@@ -177,7 +187,7 @@ fn name(c: &Check, name: Option<String>, stem: Option<&str>) -> Result<String, I
     }
 }
 
-fn initial(c: &Check, raw: Option<RawInitial>) -> Result<Initial, InputError> {
+fn initial(c: &Check, raw: Option<RawInitial>, order: u8) -> Result<Initial, InputError> {
     let Some(raw) = raw else {
         return Ok(Initial::State { state: [0.0; 4] });
     };
@@ -195,21 +205,33 @@ fn initial(c: &Check, raw: Option<RawInitial>) -> Result<Initial, InputError> {
             }
             Ok(Initial::State { state })
         }
-        "periodic" => {
+        from => {
+            let chosen = match from {
+                "periodic" => Initial::Periodic,
+                _ => match from
+                    .strip_prefix("series-")
+                    .and_then(|v| series::variant(v, order))
+                {
+                    Some(series) => Initial::Series { series },
+                    None => {
+                        return Err(c.invalid(
+                            "initial.from",
+                            format!("{from:?}"),
+                            "must be one of \"state\", \"periodic\", \"series-printed\", \
+                             \"series-corrected\", \"series-small-forcing\"",
+                        ));
+                    }
+                },
+            };
             if let Some((key, Some(v))) = values.iter().find(|(_, v)| v.is_some()) {
                 return Err(c.invalid(
                     key,
                     v,
-                    "cannot be given with initial.from = \"periodic\": the orbit fixes the state",
+                    format!("cannot be given with initial.from = {from:?}, which fixes the state"),
                 ));
             }
-            Ok(Initial::Periodic)
+            Ok(chosen)
         }
-        other => Err(c.invalid(
-            "initial.from",
-            format!("{other:?}"),
-            "must be one of \"state\", \"periodic\"",
-        )),
     }
 }
 
@@ -223,6 +245,7 @@ fn solvers(
         rk4: None,
         paper_ode: None,
         rapier: None,
+        series: None,
     });
     let reference = match raw.reference {
         Some(t) => Tolerances {

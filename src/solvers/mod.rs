@@ -13,6 +13,7 @@ pub mod engine;
 pub mod paper_ode;
 pub mod reference;
 pub mod rk4;
+pub mod series;
 pub mod system;
 
 use std::time::Instant;
@@ -44,6 +45,8 @@ pub enum SolverSpec {
     PaperOde { dt_s: f64 },
     /// The rapier2d physics engine with one string formulation.
     Engine(engine::EngineConfig),
+    /// One variant of the analytic series, evaluated in closed form.
+    Series(crate::series::Variant),
 }
 
 impl SolverSpec {
@@ -58,6 +61,11 @@ impl SolverSpec {
                 engine::StringModel::Rope => "rapier-rope",
                 engine::StringModel::Multibody => "rapier-multibody",
             },
+            SolverSpec::Series(v) => match v {
+                crate::series::Variant::Printed => "series-printed",
+                crate::series::Variant::Corrected => "series-corrected",
+                crate::series::Variant::SmallForcing { .. } => "series-small-forcing",
+            },
         }
     }
 }
@@ -70,6 +78,9 @@ pub const KNOWN_IDS: &[&str] = &[
     "rapier-distance",
     "rapier-rope",
     "rapier-multibody",
+    "series-printed",
+    "series-corrected",
+    "series-small-forcing",
 ];
 
 /// The one place a spec becomes a solver.
@@ -79,6 +90,7 @@ pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
         SolverSpec::Rk4 { dt_s } => Box::new(rk4::Rk4 { dt_s }),
         SolverSpec::PaperOde { dt_s } => Box::new(paper_ode::PaperOde { dt_s }),
         SolverSpec::Engine(config) => Box::new(engine::Engine { config }),
+        SolverSpec::Series(variant) => Box::new(series::Series { variant }),
     }
 }
 

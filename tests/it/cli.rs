@@ -147,7 +147,12 @@ fn a_rerun_replaces_the_folder_whole() {
 fn explain_prints_groups_modes_and_resonances() {
     let assert = solidpend().arg("explain").assert().success();
     let text = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
-    for needle in ["eps = h/l", "nu_slow = 0.2734", "D1 = ", "warnings: none"] {
+    for needle in [
+        "eps = h/l",
+        "nu_slow = 0.2734",
+        "D1 = ",
+        "warning: series-corrected: mu = 0.750",
+    ] {
         assert!(text.contains(needle), "explain lacks {needle}:\n{text}");
     }
 }
@@ -199,4 +204,72 @@ fn engine_csv_carries_drift_and_the_rope_its_slack_flag() {
     );
     assert!(rows.iter().all(|r| r[6] == 0.0 || r[6] == 1.0));
     assert!(!folder.join("rk4.csv").exists());
+}
+
+/// `explain`'s stdout for scenario text `text`.
+fn explain_text(text: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("case.toml");
+    std::fs::write(&file, text).unwrap();
+    let assert = solidpend().arg("explain").arg(&file).assert().success();
+    String::from_utf8_lossy(&assert.get_output().stdout).into_owned()
+}
+
+fn shipped_text(name: &str) -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml")),
+    )
+    .unwrap()
+}
+
+#[test]
+fn series_warnings_name_their_cause() {
+    // The rods have mu = 0.75: the corrected series is warned about; the paper's domain holds.
+    let rod = explain_text(&shipped_text("paper-h200"));
+    assert!(
+        rod.contains("series-corrected: mu = 0.750 is not small"),
+        "{rod}"
+    );
+    assert!(!rod.contains("eq. (25)"), "{rod}");
+    // The flywheel (mu = 0.0196) draws no series warning at all.
+    assert!(explain_text(&shipped_text("paper-flywheel")).contains("warnings: none"));
+    // moderate.toml (eps = 2) is outside the paper's claimed domain.
+    let moderate = shipped_text("moderate") + "series = { variants = [\"printed\"] }\n";
+    let out = explain_text(&moderate);
+    assert!(
+        out.contains("series-printed: outside the paper's claimed domain, eq. (25): eps = 2.000"),
+        "{out}"
+    );
+    // Ten times the paper's forcing on the flywheel: a response far above 0.05 rad.
+    let strong = shipped_text("paper-flywheel").replace("a = 0.5", "a = 5.0");
+    let out = explain_text(&strong);
+    assert!(
+        out.contains("series-small-forcing: the response amplitude is up to"),
+        "{out}"
+    );
+}
+
+#[test]
+fn explain_warns_near_a_parametric_tongue() {
+    // model.md's tongue: eps = 200, mu = 0.5, sigma = 0.02, nu_slow = 0.4997 (2 nu = 0.9994).
+    let p = solidpend::model::Params {
+        g: 9.81,
+        l: 1.0,
+        h: 200.0,
+        m: 1.0,
+        j: 40000.0,
+        a: 0.0,
+        b: 4.0,
+        omega: 1.0,
+    };
+    let omega = solidpend::model::Groups::new(&p).nu_slow / 0.4997;
+    let text = format!(
+        "[string]\nlength = 1.0\n[body]\nmass = 1.0\ninertia = 40000.0\ncom_distance = 200.0\n\
+         [anchor]\na = 0.0\nb = 4.0\nomega = {omega:?}\n[time]\nduration = 10.0\nsample = 0.5\n"
+    );
+    let out = explain_text(&text);
+    assert!(
+        out.contains("from k = 1: near a parametric tongue"),
+        "{out}"
+    );
 }

@@ -28,14 +28,7 @@ fn engine(dt_s: f64, string: StringModel, precision: Precision) -> SolverSpec {
 /// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
 /// `sample` s (a whole multiple of every dt used), reference first.
 fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) -> Vec<Trajectory> {
-    let initial = match scenario.initial {
-        solidpend::scenario::Initial::State { state } => state,
-        solidpend::scenario::Initial::Periodic => {
-            solidpend::periodic::find(&scenario.params, &scenario.groups)
-                .unwrap()
-                .initial
-        }
-    };
+    let initial = run::prepare(scenario.clone(), Some(&[])).unwrap().initial;
     let problem = Problem {
         params: &scenario.params,
         groups: &scenario.groups,

@@ -10,4 +10,5 @@ mod engine;
 mod helpers;
 mod model;
 mod periodic;
+mod series;
 mod validation;

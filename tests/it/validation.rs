@@ -359,3 +359,113 @@ fn engine_settings_are_checked() {
         "does not configure",
     );
 }
+
+#[test]
+fn series_settings_are_checked() {
+    let with = |series: &str| replace("rk4 = { dt = 1e-3 }", &format!("series = {{ {series} }}"));
+    check(&with("order = 4"), "solvers.series.order", "1, 2 or 3");
+    check(
+        &with("min_denominator = 0.0"),
+        "solvers.series.min_denominator",
+        "> 0",
+    );
+    check(
+        &with("variants = [\"exact\"]"),
+        "solvers.series.variants[0]",
+        "one of",
+    );
+    check(
+        &with("variants = [\"printed\", \"printed\"]"),
+        "solvers.series.variants[1]",
+        "twice",
+    );
+    check(
+        &with("variants = []"),
+        "solvers.series.variants",
+        "at least one",
+    );
+    check(
+        &replace("theta = 0.05", "from = \"series-exact\""),
+        "initial.from",
+        "series-small-forcing",
+    );
+}
+
+/// BASE with omega set so that omega_n^2 = g/(l w^2) equals `wn2` exactly (l = 1, g = 9.81).
+fn with_omega_n2(text: &str, wn2: f64) -> String {
+    text.replacen(
+        "omega = 2.0",
+        &format!("omega = {:?}", (9.81 / wn2).sqrt()),
+        1,
+    )
+}
+
+#[test]
+fn series_are_refused_at_their_singular_denominators() {
+    let printed = replace(
+        "rk4 = { dt = 1e-3 }",
+        "series = { variants = [\"printed\"] }",
+    );
+    check(
+        &with_omega_n2(&printed, 4.0),
+        "solvers.series.variants[0]",
+        "W4 = omega_n^2 - 4",
+    );
+    check(
+        &with_omega_n2(&printed, 9.0),
+        "solvers.series.variants[0]",
+        "W9 = omega_n^2 - 9",
+    );
+    let corrected = replace(
+        "rk4 = { dt = 1e-3 }",
+        "series = { variants = [\"corrected\"] }",
+    );
+    check(
+        &with_omega_n2(&corrected, 1.0),
+        "solvers.series.variants[0]",
+        "W1 = omega_n^2 - 1",
+    );
+    // As an initial state too, with the threshold named.
+    let initial = replace("theta = 0.05", "from = \"series-printed\"");
+    check(
+        &with_omega_n2(&initial, 4.0),
+        "initial.from",
+        "min_denominator = 1e-3",
+    );
+    // A wider threshold refuses more: W4 = 0.05 passes the default, not min_denominator = 0.1.
+    let wide = replace(
+        "rk4 = { dt = 1e-3 }",
+        "series = { variants = [\"printed\"], min_denominator = 0.1 }",
+    );
+    check(
+        &with_omega_n2(&wide, 4.05),
+        "solvers.series.variants[0]",
+        "W4 = omega_n^2 - 4 = 5.000e-2",
+    );
+}
+
+#[test]
+fn small_forcing_is_refused_at_a_forced_resonance() {
+    // The slow mode's frequency scales as 1/omega: choose omega so that nu_slow = 1 (D1 = 0).
+    let p = solidpend::model::Params {
+        g: 9.81,
+        l: 1.0,
+        h: 2.0,
+        m: 2.0,
+        j: 0.5,
+        a: 0.1,
+        b: 0.08,
+        omega: 1.0,
+    };
+    let omega = solidpend::model::Groups::new(&p).nu_slow;
+    let text = replace(
+        "rk4 = { dt = 1e-3 }",
+        "series = { variants = [\"small-forcing\"] }",
+    )
+    .replacen("omega = 2.0", &format!("omega = {omega:?}"), 1);
+    check(
+        &text,
+        "solvers.series.variants[0]",
+        "D1 = (omega_n^2 - 1)(Omega^2 - 1) - mu",
+    );
+}

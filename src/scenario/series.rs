@@ -1,0 +1,114 @@
+//! Validation of `[solvers].series` and the series' guards: a variant that divides by a
+//! denominator within `min_denominator` of zero is refused, naming the denominator, its value
+//! and the threshold, whether it is run as a solver or used as the initial state.
+
+use super::Initial;
+use super::raw::RawSeries;
+use super::validate::Check;
+use crate::error::InputError;
+use crate::model::Groups;
+use crate::series::Variant;
+
+/// The default guard: a denominator smaller than this in magnitude amplifies the forcing more
+/// than a thousandfold, far outside any expansion's reach.
+pub const DEFAULT_MIN_DENOMINATOR: f64 = 1e-3;
+/// The default small-forcing order.
+pub const DEFAULT_ORDER: i64 = 3;
+
+/// The validated `[solvers].series` table (defaults when absent).
+pub(super) struct SeriesConfig {
+    /// The variants to run as solvers, with their index in `variants` for messages.
+    pub variants: Vec<Variant>,
+    pub order: u8,
+    pub min_denominator: f64,
+}
+
+pub(super) fn config(c: &Check, raw: Option<&RawSeries>) -> Result<SeriesConfig, InputError> {
+    let order = raw.and_then(|r| r.order).unwrap_or(DEFAULT_ORDER);
+    if !(1..=3).contains(&order) {
+        return Err(c.invalid("solvers.series.order", order, "must be 1, 2 or 3"));
+    }
+    let order = order as u8;
+    let min_denominator = match raw.and_then(|r| r.min_denominator) {
+        Some(v) => c.positive("solvers.series.min_denominator", v)?,
+        None => DEFAULT_MIN_DENOMINATOR,
+    };
+    let mut variants = Vec::new();
+    if let Some(raw) = raw {
+        let names = raw.variants.clone().unwrap_or_else(|| {
+            ["printed", "corrected", "small-forcing"]
+                .map(String::from)
+                .to_vec()
+        });
+        if names.is_empty() {
+            return Err(c.invalid(
+                "solvers.series.variants",
+                "[]",
+                "must name at least one variant",
+            ));
+        }
+        for (i, name) in names.iter().enumerate() {
+            let key = format!("solvers.series.variants[{i}]");
+            let variant = variant(name, order).ok_or_else(|| {
+                c.invalid(
+                    &key,
+                    format!("{name:?}"),
+                    "must be one of \"printed\", \"corrected\", \"small-forcing\"",
+                )
+            })?;
+            if variants.contains(&variant) {
+                return Err(c.invalid(&key, format!("{name:?}"), "is listed twice"));
+            }
+            variants.push(variant);
+        }
+    }
+    Ok(SeriesConfig {
+        variants,
+        order,
+        min_denominator,
+    })
+}
+
+/// The variant called `name`, small-forcing at `order`.
+pub(super) fn variant(name: &str, order: u8) -> Option<Variant> {
+    match name {
+        "printed" => Some(Variant::Printed),
+        "corrected" => Some(Variant::Corrected),
+        "small-forcing" => Some(Variant::SmallForcing { order }),
+        _ => None,
+    }
+}
+
+/// Refuses any used variant whose denominators come within `min_denominator` of zero.
+pub(super) fn guard(
+    c: &Check,
+    gr: &Groups,
+    config: &SeriesConfig,
+    initial: &Initial,
+) -> Result<(), InputError> {
+    let mut used: Vec<(String, Variant)> = config
+        .variants
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (format!("solvers.series.variants[{i}]"), *v))
+        .collect();
+    if let Initial::Series { series } = initial {
+        used.push(("initial.from".into(), *series));
+    }
+    for (key, v) in used {
+        for (name, value) in v.denominators(gr) {
+            if value.abs() < config.min_denominator {
+                return Err(c.invalid(
+                    &key,
+                    format!("\"{}\"", v.name()),
+                    format!(
+                        "this series divides by {name} = {value:.3e}, within \
+                         solvers.series.min_denominator = {:e} of zero: it does not exist here",
+                        config.min_denominator
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
