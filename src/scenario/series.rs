@@ -17,7 +17,7 @@ pub const DEFAULT_ORDER: i64 = 3;
 
 /// The validated `[solvers].series` table (defaults when absent).
 pub(super) struct SeriesConfig {
-    /// The variants to run as solvers, with their index in `variants` for messages.
+    /// The variants to run as solvers, in the order given.
     pub variants: Vec<Variant>,
     pub order: u8,
     pub min_denominator: f64,

@@ -469,3 +469,46 @@ fn small_forcing_is_refused_at_a_forced_resonance() {
         "D1 = (omega_n^2 - 1)(Omega^2 - 1) - mu",
     );
 }
+
+#[test]
+fn series_are_refused_where_omega_or_a_second_mode_resonates() {
+    // O1 = Omega^2 - 1 = 0: omega^2 = g h/(h^2 + J/m) for BASE's body (h 2, m 2, J 0.5).
+    let omega = (9.81_f64 * 2.0 / (4.0 + 0.25)).sqrt();
+    let printed = replace(
+        "rk4 = { dt = 1e-3 }",
+        "series = { variants = [\"printed\"] }",
+    )
+    .replacen("omega = 2.0", &format!("omega = {omega:?}"), 1);
+    check(&printed, "solvers.series.variants[0]", "O1 = Omega^2 - 1");
+    // D2 = 0: the slow mode at twice the forcing frequency; order 1 does not use D2.
+    let p = solidpend::model::Params {
+        g: 9.81,
+        l: 1.0,
+        h: 2.0,
+        m: 2.0,
+        j: 0.5,
+        a: 0.1,
+        b: 0.08,
+        omega: 1.0,
+    };
+    let omega = solidpend::model::Groups::new(&p).nu_slow / 2.0;
+    let second = replace(
+        "rk4 = { dt = 1e-3 }",
+        "series = { variants = [\"small-forcing\"], order = 2 }",
+    )
+    .replacen("omega = 2.0", &format!("omega = {omega:?}"), 1);
+    check(
+        &second,
+        "solvers.series.variants[0]",
+        "D2 = (omega_n^2 - 4)(Omega^2 - 4) - 16 mu",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("case.toml");
+    std::fs::write(&file, second.replace("order = 2", "order = 1")).unwrap();
+    Command::cargo_bin("solidpend")
+        .unwrap()
+        .arg("explain")
+        .arg(&file)
+        .assert()
+        .success();
+}
