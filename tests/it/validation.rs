@@ -447,15 +447,10 @@ fn series_are_refused_at_their_singular_denominators() {
 #[test]
 fn small_forcing_is_refused_at_a_forced_resonance() {
     // The slow mode's frequency scales as 1/omega: choose omega so that nu_slow = 1 (D1 = 0).
+    // BASE's body is moderate.toml's; nu_slow scales as 1/omega, so take it at omega = 1.
     let p = solidpend::model::Params {
-        g: 9.81,
-        l: 1.0,
-        h: 2.0,
-        m: 2.0,
-        j: 0.5,
-        a: 0.1,
-        b: 0.08,
         omega: 1.0,
+        ..crate::helpers::moderate()
     };
     let omega = solidpend::model::Groups::new(&p).nu_slow;
     let text = replace(
@@ -481,15 +476,10 @@ fn series_are_refused_where_omega_or_a_second_mode_resonates() {
     .replacen("omega = 2.0", &format!("omega = {omega:?}"), 1);
     check(&printed, "solvers.series.variants[0]", "O1 = Omega^2 - 1");
     // D2 = 0: the slow mode at twice the forcing frequency; order 1 does not use D2.
+    // BASE's body is moderate.toml's; nu_slow scales as 1/omega, so take it at omega = 1.
     let p = solidpend::model::Params {
-        g: 9.81,
-        l: 1.0,
-        h: 2.0,
-        m: 2.0,
-        j: 0.5,
-        a: 0.1,
-        b: 0.08,
         omega: 1.0,
+        ..crate::helpers::moderate()
     };
     let omega = solidpend::model::Groups::new(&p).nu_slow / 2.0;
     let second = replace(
