@@ -12,7 +12,7 @@
 //! It is the small-mu Taylor expansion of the valid solution, so it is accurate only where
 //! mu = h^2/(h^2 + J/m) is small.
 
-use super::Harmonics;
+use super::{Harmonics, PaperDenominators};
 use crate::model::{Groups, Params};
 
 /// The corrected series' harmonics in physical angles.
@@ -29,11 +29,9 @@ pub fn harmonics_with(p: &Params, gr: &Groups, e: f64) -> Harmonics {
         sigma: s,
         gamma: g,
         omega_n2: wn2,
-        big_omega2: om2,
         ..
     } = *gr;
-    let (w1, w4, w9) = (wn2 - 1.0, wn2 - 4.0, wn2 - 9.0);
-    let (o1, o4) = (om2 - 1.0, om2 - 4.0);
+    let PaperDenominators { w1, w4, w9, o1, o4 } = PaperDenominators::new(gr);
     let c1 = g * d * wn2 / (w1 * w1 * o1)
         + s * s * d / (4.0 * w1 * w1 * w4)
         + d.powi(3) * (3.0 - 2.0 * wn2) / (8.0 * w1.powi(4));

@@ -45,13 +45,16 @@ impl Variant {
     /// The denominators this variant divides by, named as a user should see them.
     pub fn denominators(&self, gr: &Groups) -> Vec<(&'static str, f64)> {
         match self {
-            Variant::Printed | Variant::Corrected => vec![
-                ("W1 = omega_n^2 - 1", gr.omega_n2 - 1.0),
-                ("W4 = omega_n^2 - 4", gr.omega_n2 - 4.0),
-                ("W9 = omega_n^2 - 9", gr.omega_n2 - 9.0),
-                ("O1 = Omega^2 - 1", gr.big_omega2 - 1.0),
-                ("O4 = Omega^2 - 4", gr.big_omega2 - 4.0),
-            ],
+            Variant::Printed | Variant::Corrected => {
+                let d = PaperDenominators::new(gr);
+                vec![
+                    ("W1 = omega_n^2 - 1", d.w1),
+                    ("W4 = omega_n^2 - 4", d.w4),
+                    ("W9 = omega_n^2 - 9", d.w9),
+                    ("O1 = Omega^2 - 1", d.o1),
+                    ("O4 = Omega^2 - 4", d.o4),
+                ]
+            }
             Variant::SmallForcing { order } => {
                 const NAMES: [&str; 3] = [
                     "D1 = (omega_n^2 - 1)(Omega^2 - 1) - mu",
@@ -71,6 +74,28 @@ impl Variant {
             Variant::Printed => printed::harmonics(p, gr),
             Variant::Corrected => corrected::harmonics(p, gr),
             Variant::SmallForcing { order } => small_forcing::harmonics(gr, order),
+        }
+    }
+}
+
+/// The denominators of the paper's hierarchy: W_k = omega_n^2 - k, O_k = Omega^2 - k.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PaperDenominators {
+    pub w1: f64,
+    pub w4: f64,
+    pub w9: f64,
+    pub o1: f64,
+    pub o4: f64,
+}
+
+impl PaperDenominators {
+    pub fn new(gr: &Groups) -> Self {
+        PaperDenominators {
+            w1: gr.omega_n2 - 1.0,
+            w4: gr.omega_n2 - 4.0,
+            w9: gr.omega_n2 - 9.0,
+            o1: gr.big_omega2 - 1.0,
+            o4: gr.big_omega2 - 4.0,
         }
     }
 }

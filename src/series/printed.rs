@@ -11,7 +11,7 @@
 //! Phi   = e gamma delta omega_n^2/(W1 O1) sin tau - e^2 2 gamma sigma delta/(W1 W4 O4) sin 2tau
 //! ```
 
-use super::Harmonics;
+use super::{Harmonics, PaperDenominators};
 use crate::model::{Groups, Params};
 
 /// The printed series' harmonics in physical angles.
@@ -22,11 +22,9 @@ pub fn harmonics(p: &Params, gr: &Groups) -> Harmonics {
         sigma: s,
         gamma: g,
         omega_n2: wn2,
-        big_omega2: om2,
         ..
     } = *gr;
-    let (w1, w4, w9) = (wn2 - 1.0, wn2 - 4.0, wn2 - 9.0);
-    let (o1, o4) = (om2 - 1.0, om2 - 4.0);
+    let PaperDenominators { w1, w4, w9, o1, o4 } = PaperDenominators::new(gr);
     let e2 = e * e;
     let theta = [
         [
