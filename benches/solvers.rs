@@ -2,7 +2,8 @@
 //! allocation-free step of about 0.1 us), one right-hand side of the paper's ODE, a whole
 //! `rk4` and `reference` run of the default scenario, the Newton shooting for its orbit, and
 //! 1000 engine steps (1 s at dt = 1e-3, 4 substeps) of `moderate.toml` for every string
-//! formulation and precision: the engine's cost per step is the reported time / 1000.
+//! formulation and precision: the engine's cost per step is the reported time / 1000; and the
+//! time the report (Markdown, HTML, SVG) adds to a run.
 
 use std::hint::black_box;
 
@@ -65,6 +66,17 @@ fn benches(c: &mut Criterion) {
             n_intervals: 20,
         },
     };
+    // What the report adds to a run: rendering report.md, report.html and the SVG figures of
+    // the default scenario with every solver (nine trajectories of 1801 samples).
+    let prepared = solidpend::run::prepare(Scenario::embedded_default(), None).unwrap();
+    let outcome = solidpend::run::execute(prepared, &mut |_| {}).unwrap();
+    let mut group = c.benchmark_group("report");
+    group.sample_size(10);
+    group.bench_function("render paper-h200, all solvers", |b| {
+        b.iter(|| solidpend::report::render(&outcome))
+    });
+    group.finish();
+
     let mut group = c.benchmark_group("engine, 1000 steps");
     group.sample_size(20);
     for string in [

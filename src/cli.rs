@@ -1,4 +1,5 @@
-//! Command-line interface: flag parsing (clap), the `run` and `explain` commands, their text
+//! Command-line interface: flag parsing (clap), the `run`, `check`, `convergence` and `explain`
+//! commands, their text
 //! and JSON printing, and the progress bar. Inputs are all validated before any solver runs,
 //! and outputs are written only once everything they depend on is known good.
 
@@ -11,11 +12,11 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use solidpend::error::{InputError, OutputError, SolveError};
-use solidpend::output;
 use solidpend::periodic::Stability;
 use solidpend::run::{self, Outcome, Prepared};
 use solidpend::scenario::{Initial, Scenario};
 use solidpend::warnings;
+use solidpend::{check, output};
 
 #[derive(Parser)]
 #[command(
@@ -43,6 +44,30 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Run the scenarios and evaluate their [check] bounds: exit 0 when all pass, 1 when any fails.
+    Check {
+        /// Scenario files; with none, the embedded default.
+        scenarios: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        /// Also write the results as JUnit XML to this file.
+        #[arg(long)]
+        junit: Option<PathBuf>,
+    },
+    /// Rerun a fixed-step solver at dt, dt/2, ... and report the error and observed order per
+    /// level, with convergence and work-precision plots written to DIR/<name>/.
+    Convergence {
+        scenario: PathBuf,
+        /// The solver to refine (rk4, paper-ode or a rapier formulation); default rk4.
+        #[arg(long, default_value = "rk4")]
+        solver: String,
+        /// How many levels (dt, dt/2, ..., dt/2^(N-1)).
+        #[arg(long, default_value_t = 4)]
+        levels: u32,
+        /// Output folder for the plots.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+    },
     /// Print derived groups, mode frequencies, resonance distances and warnings, without running.
     Explain {
         /// A scenario file; with none, the embedded default.
@@ -58,6 +83,90 @@ enum Format {
     Json,
 }
 
+fn check_command(
+    paths: &[PathBuf],
+    format: Format,
+    junit: Option<&std::path::Path>,
+) -> Result<(), CliError> {
+    let prepared = load_all(paths)?
+        .into_iter()
+        .map(|s| run::prepare(s, None))
+        .collect::<Result<Vec<Prepared>, _>>()?;
+    let total: usize = prepared.iter().map(|p| p.specs.len()).sum();
+    let progress = Progress::new(total as u64);
+    let mut results = Vec::new();
+    for p in prepared {
+        let name = p.scenario.name.clone();
+        if p.scenario.checks.is_empty() {
+            progress.suspend(|| eprintln!("warning: {name}: no [check] table; nothing to check"));
+            continue;
+        }
+        let outcome = run::execute(p, &mut |id| progress.start(&name, id))?;
+        results.extend(check::evaluate(&outcome));
+    }
+    progress.finish();
+    if let Some(path) = junit {
+        output::write_file(path, check::junit(&results).as_bytes())?;
+    }
+    match format {
+        Format::Text => {
+            println!(
+                "{:<16} {:<22} {:<10} {:<9} {:>11}  {:<22} result",
+                "scenario", "solver", "quantity", "metric", "measured", "bound"
+            );
+            for r in &results {
+                println!(
+                    "{:<16} {:<22} {:<10} {:<9} {:>11.3e}  {:<22} {}",
+                    r.scenario,
+                    r.solver,
+                    r.quantity,
+                    r.metric.name(),
+                    r.measured,
+                    r.bound_text(),
+                    if r.pass { "pass" } else { "FAIL" }
+                );
+            }
+            let failed = results.iter().filter(|r| !r.pass).count();
+            println!("{} passed, {failed} failed", results.len() - failed);
+        }
+        Format::Json => println!(
+            "{}",
+            serde_json::to_string_pretty(&results).expect("serializable")
+        ),
+    }
+    if results.iter().any(|r| !r.pass) {
+        return Err(CliError::ChecksFailed);
+    }
+    Ok(())
+}
+
+fn convergence_command(
+    path: &std::path::Path,
+    solver: &str,
+    levels: u32,
+    out: &std::path::Path,
+) -> Result<(), CliError> {
+    let scenario = Scenario::load(path)?;
+    let prepared = run::prepare(scenario, Some(&[]))?;
+    let study = solidpend::convergence::study(&prepared, solver, levels)?;
+    print!("{}", study.table());
+    let name = prepared.scenario.name.clone();
+    let files = study.figures();
+    let dir = out.join(&name);
+    for (file, bytes) in &files {
+        output::write_file(&dir.join(file), bytes)?;
+    }
+    println!(
+        "plots: {}",
+        files
+            .iter()
+            .map(|(f, _)| dir.join(f).display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}
+
 /// Why a command failed, and so its exit code.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
@@ -67,13 +176,15 @@ pub enum CliError {
     Solve(#[from] SolveError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error("some checks failed")]
+    ChecksFailed,
 }
 
 impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Input(_) => 2,
-            CliError::Solve(_) | CliError::Output(_) => 1,
+            CliError::Solve(_) | CliError::Output(_) | CliError::ChecksFailed => 1,
         }
     }
 }
@@ -93,6 +204,17 @@ pub fn main() -> Result<(), CliError> {
             solvers,
             format,
         } => run_command(&scenarios, &out, solvers.as_deref(), format),
+        Command::Check {
+            scenarios,
+            format,
+            junit,
+        } => check_command(&scenarios, format, junit.as_deref()),
+        Command::Convergence {
+            scenario,
+            solver,
+            levels,
+            out,
+        } => convergence_command(&scenario, &solver, levels, &out),
         Command::Explain { scenario, format } => {
             let scenario = load_all(scenario.as_slice())?.remove(0);
             print!("{}", explain(&scenario, format));

@@ -6,11 +6,14 @@
 //! JSON). [`series`] holds the paper's analytic series and a valid expansion; [`periodic`] finds the exact periodic orbit the comparisons start from; [`run`] ties
 //! the stages together for the command line.
 
+pub mod check;
 pub mod compare;
+pub mod convergence;
 pub mod error;
 pub mod model;
 pub mod output;
 pub mod periodic;
+pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod series;

@@ -1,5 +1,5 @@
 //! Outputs of a run. Each format is a pure function from an [`Outcome`] to bytes
-//! ([`csv`], [`summary`]); [`write_scenario`] is the one function that touches the file system.
+//! ([`csv`], [`summary`], and the report in [`crate::report`]); [`write_scenario`] is the one function that touches the file system.
 //! A scenario's folder is written whole into a temporary sibling and renamed into place, so a
 //! reader never sees a half-written set and a failed write leaves the previous one intact.
 
@@ -20,6 +20,7 @@ pub fn render(outcome: &Outcome) -> Vec<(String, Vec<u8>)> {
         .map(|r| (format!("{}.csv", r.spec.id()), csv::render(&r.trajectory)))
         .collect();
     files.push(("summary.json".into(), summary::render(outcome)));
+    files.extend(crate::report::render(outcome));
     files
 }
 
@@ -63,4 +64,25 @@ pub fn write_scenario(
         fs::remove_dir_all(&retired).map_err(err(&retired))?;
     }
     Ok(target)
+}
+
+/// Writes one file atomically: to a temporary sibling, then renamed over `path`.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let err = |p: &Path| {
+        let p = p.display().to_string();
+        move |source| OutputError { path: p, source }
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        fs::create_dir_all(dir).map_err(err(dir))?;
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let staging = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    fs::write(&staging, bytes).map_err(err(&staging))?;
+    fs::rename(&staging, path).map_err(|e| {
+        let _ = fs::remove_file(&staging);
+        err(path)(e)
+    })
 }

@@ -4,6 +4,7 @@
 //! names the file, the key path, the value and the rule.
 
 mod body;
+mod checks;
 mod raw;
 mod series;
 mod shape;
@@ -41,6 +42,8 @@ pub struct Scenario {
     pub time: TimeGrid,
     /// The solvers to run, `reference` first.
     pub solvers: Vec<SolverSpec>,
+    /// The `[check]` bounds, for `solidpend check`.
+    pub checks: Vec<crate::check::Bound>,
 }
 
 impl Scenario {

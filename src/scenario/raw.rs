@@ -2,6 +2,8 @@
 //! keys rejected. Nothing here is checked beyond types; `validate` turns these into a
 //! [`Scenario`](super::Scenario).
 
+use std::collections::BTreeMap;
+
 use serde::Deserialize;
 
 #[derive(Debug, Deserialize)]
@@ -16,7 +18,14 @@ pub struct RawScenario {
     pub initial: Option<RawInitial>,
     pub time: RawTime,
     pub solvers: Option<RawSolvers>,
+    /// `[check.<solver>] <quantity> = bound`: CI regression bounds.
+    pub check: Option<BTreeMap<String, BTreeMap<String, RawBound>>>,
 }
+
+/// A bound on one error metric, as written: a number (an upper limit on the max-abs error) or
+/// a table `{ max, min, metric }`. Kept as a TOML value so that `checks` can say exactly what
+/// is wrong with it.
+pub type RawBound = toml::Value;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -5,6 +5,7 @@
 use std::fmt::Display;
 
 use super::body::body;
+use super::checks;
 use super::raw::{RawFixedStep, RawInitial, RawRapier, RawScenario, RawSolvers};
 use super::series;
 use super::{Initial, Scenario};
@@ -156,6 +157,7 @@ pub(super) fn validate(
     };
     let groups = Groups::new(&params);
     series::guard(&c, &groups, &series_config, &initial)?;
+    let checks = checks::checks(&c, raw.check, &solvers)?;
     Ok(Scenario {
         name,
         description: raw.description,
@@ -166,6 +168,7 @@ pub(super) fn validate(
         initial,
         time,
         solvers,
+        checks,
     })
 }
 

@@ -234,7 +234,11 @@ fn series_warnings_name_their_cause() {
     // The flywheel (mu = 0.0196) draws no series warning at all.
     assert!(explain_text(&shipped_text("paper-flywheel")).contains("warnings: none"));
     // moderate.toml (eps = 2) is outside the paper's claimed domain.
-    let moderate = shipped_text("moderate") + "series = { variants = [\"printed\"] }\n";
+    let moderate = shipped_text("moderate").replacen(
+        "paper-ode = { dt = 1e-3 }\n",
+        "paper-ode = { dt = 1e-3 }\nseries = { variants = [\"printed\"] }\n",
+        1,
+    );
     let out = explain_text(&moderate);
     assert!(
         out.contains("series-printed: outside the paper's claimed domain, eq. (25): eps = 2.000"),

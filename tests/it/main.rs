@@ -10,5 +10,6 @@ mod engine;
 mod helpers;
 mod model;
 mod periodic;
+mod report;
 mod series;
 mod validation;

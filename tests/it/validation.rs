@@ -502,3 +502,43 @@ fn series_are_refused_where_omega_or_a_second_mode_resonates() {
         .assert()
         .success();
 }
+
+#[test]
+fn check_bounds_are_checked() {
+    let with = |check: &str| format!("{BASE}[check]\n{check}\n");
+    check(
+        &with("rk4 = { theta = \"small\" }"),
+        "check.rk4.theta",
+        "must be a number",
+    );
+    check(
+        &with("rk4 = { theta = { max = 1e-3, metric = \"worst\" } }"),
+        "check.rk4.theta.metric",
+        "relative",
+    );
+    check(
+        &with("rk4 = { theta = { maximum = 1e-3 } }"),
+        "check.rk4.theta.maximum",
+        "max, min or metric",
+    );
+    check(
+        &with("rk4 = { theta = { metric = \"rms\" } }"),
+        "check.rk4.theta",
+        "max, min or both",
+    );
+    check(
+        &with("rk4 = { theta = -1e-3 }"),
+        "check.rk4.theta.max",
+        "> 0",
+    );
+    check(
+        &with("rk4 = { omega = 1e-3 }"),
+        "check.rk4.omega",
+        "theta, phi, theta_dot, phi_dot",
+    );
+    check(
+        &with("rapier-rope = { theta = 1e-3 }"),
+        "check.rapier-rope",
+        "runs",
+    );
+}

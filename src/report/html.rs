@@ -1,0 +1,184 @@
+//! report.html: one self-contained, well-formed (XHTML-compatible) file: the verdict, the
+//! tables, the figures as inline SVG, and an animation of the setup with every solver's body
+//! overlaid, drawn on a canvas by plain inline JavaScript from decimated trajectories embedded
+//! in the file. Nothing is fetched: no fonts, scripts or styles from elsewhere.
+
+use std::fmt::Write as _;
+
+use super::plot::colour;
+use super::{check_table, cost_table, error_table, inputs_table, verdict};
+use crate::check::xml;
+use crate::run::Outcome;
+
+/// At most this many animation frames are embedded.
+const MAX_FRAMES: usize = 600;
+
+pub fn render(outcome: &Outcome, figures: &[(String, String)]) -> String {
+    let sc = &outcome.prepared.scenario;
+    let mut s = String::new();
+    s.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
+    let _ = writeln!(s, "<title>solidpend report: {}</title>", xml(&sc.name));
+    s.push_str(
+        "<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#111}\
+         table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}\
+         td:first-child,th:first-child{text-align:left}svg{max-width:100%;height:auto}\
+         @media print{#animation{display:none}}</style>\n</head>\n<body>\n",
+    );
+    let _ = writeln!(s, "<h1>solidpend report: {}</h1>", xml(&sc.name));
+    if let Some(d) = &sc.description {
+        let _ = writeln!(s, "<p>{}</p>", xml(d));
+    }
+    s.push_str("<h2>Verdict</h2>\n<ul>\n");
+    for v in verdict::sentences(outcome) {
+        let _ = writeln!(s, "<li>{}</li>", xml(&v));
+    }
+    s.push_str("</ul>\n<h2>Inputs and derived groups</h2>\n");
+    s.push_str(&table(&inputs_table(outcome)));
+    s.push_str("<h3>Warnings</h3>\n<ul>\n");
+    if outcome.warnings.is_empty() {
+        s.push_str("<li>None.</li>\n");
+    }
+    for w in &outcome.warnings {
+        let _ = writeln!(s, "<li>{}</li>", xml(&w.message));
+    }
+    s.push_str("</ul>\n<h2>Errors against the reference</h2>\n<p>Relative is max-abs over the reference's max |quantity|.</p>\n");
+    s.push_str(&table(&error_table(outcome)));
+    s.push_str("<h2>Cost</h2>\n");
+    s.push_str(&table(&cost_table(outcome)));
+    s.push_str("<h2>Checks</h2>\n");
+    let checks = check_table(outcome);
+    if checks.starts_with('|') {
+        s.push_str(&table(&checks));
+    } else {
+        let _ = writeln!(s, "<p>{}</p>", xml(checks.trim()).replace('`', ""));
+    }
+    s.push_str("<h2>Animation</h2>\n");
+    s.push_str(&animation(outcome));
+    s.push_str("<h2>Figures</h2>\n");
+    for (name, svg) in figures {
+        let body = svg.find("<svg").map_or(svg.as_str(), |i| &svg[i..]);
+        let _ = writeln!(
+            s,
+            "<figure><figcaption>{}</figcaption>\n{body}\n</figure>",
+            xml(name)
+        );
+    }
+    s.push_str("</body>\n</html>\n");
+    s
+}
+
+/// A Markdown table (as the report writes them) as an HTML table.
+fn table(md: &str) -> String {
+    let mut s = String::from("<table>\n");
+    for (i, line) in md.lines().filter(|l| l.starts_with('|')).enumerate() {
+        if i == 1 {
+            continue; // the |---| separator
+        }
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let tag = if i == 0 { "th" } else { "td" };
+        s.push_str("<tr>");
+        for c in cells {
+            let _ = write!(s, "<{tag}>{}</{tag}>", xml(c));
+        }
+        s.push_str("</tr>\n");
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+fn animation(outcome: &Outcome) -> String {
+    let sc = &outcome.prepared.scenario;
+    let p = &sc.params;
+    let t = &outcome.runs[0].trajectory.t;
+    let stride = t.len().div_ceil(MAX_FRAMES).max(1);
+    let frames: Vec<usize> = (0..t.len()).step_by(stride).collect();
+    let mut data = format!(
+        "{{\"l\":{},\"h\":{},\"a\":{},\"b\":{},\"w\":{},\"t\":[",
+        p.l, p.h, p.a, p.b, p.omega
+    );
+    data.push_str(
+        &frames
+            .iter()
+            .map(|&k| format!("{:.6}", t[k]))
+            .collect::<Vec<_>>()
+            .join(","),
+    );
+    data.push_str("],\"solvers\":[");
+    let solvers: Vec<String> = outcome
+        .runs
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let c = colour(i);
+            let series = |q: usize| {
+                frames
+                    .iter()
+                    .map(|&k| format!("{:.7e}", r.trajectory.states[k][q]))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            };
+            format!(
+                "{{\"id\":\"{}\",\"colour\":\"rgb({},{},{})\",\"th\":[{}],\"ph\":[{}]}}",
+                r.spec.id(),
+                c.0,
+                c.1,
+                c.2,
+                series(0),
+                series(1)
+            )
+        })
+        .collect();
+    data.push_str(&solvers.join(","));
+    data.push_str("]}");
+    ANIMATION_HTML
+        .to_string()
+        .replace("@ANIMATION@", &ANIMATION_JS.replace("__DATA__", &data))
+}
+
+/// The animation's controls; `@ANIMATION@` becomes the script.
+const ANIMATION_HTML: &str = "<div id=\"animation\">\n<canvas id=\"anim\" width=\"900\" height=\"520\" style=\"border:1px solid #ccc;max-width:100%\"></canvas><br/>\n\
+         <button id=\"play\" type=\"button\">pause</button>\n\
+         <label>speed <select id=\"speed\"><option value=\"0.25\">0.25x</option><option value=\"1\" selected=\"selected\">1x</option>\
+         <option value=\"4\">4x</option><option value=\"16\">16x</option></select></label>\n\
+         <span id=\"clock\"></span>\n\
+         <p>The string O1-O2 and the line O2-C-(2h) of the body, every solver overlaid in its colour; \
+         angles are exaggerated by the factor shown so that small motions are visible.</p>\n</div>\n\
+         <script>/*<![CDATA[*/\n@ANIMATION@\n/*]]>*/</script>\n";
+
+const ANIMATION_JS: &str = r#"(function () {
+  var D = __DATA__;
+  var cv = document.getElementById('anim'), ctx = cv.getContext('2d');
+  var play = document.getElementById('play'), speedSel = document.getElementById('speed');
+  var clock = document.getElementById('clock');
+  var n = D.t.length, k = 0, playing = true, acc = 0, last = null;
+  var maxAngle = 0;
+  D.solvers.forEach(function (s) { for (var i = 0; i < n; i++) { maxAngle = Math.max(maxAngle, Math.abs(s.th[i]), Math.abs(s.ph[i])); } });
+  var gain = maxAngle > 0 ? Math.max(1, Math.min(1000, 0.5 / maxAngle)) : 1;
+  var reach = D.l + 2 * D.h + Math.max(D.a, D.b);
+  var scale = Math.min(cv.width / (2.2 * reach), (cv.height - 40) / (1.1 * reach));
+  function px(x, y) { return [cv.width / 2 + x * scale, 20 + (Math.max(D.a, D.b) - y) * scale]; }
+  function draw() {
+    ctx.clearRect(0, 0, cv.width, cv.height);
+    var t = D.t[k], x1 = D.a * Math.sin(D.w * t), y1 = -D.b * Math.cos(D.w * t);
+    D.solvers.forEach(function (s, i) {
+      var th = gain * s.th[k], ph = gain * s.ph[k];
+      var x2 = x1 + D.l * Math.sin(th), y2 = y1 - D.l * Math.cos(th);
+      var x3 = x2 + 2 * D.h * Math.sin(ph), y3 = y2 - 2 * D.h * Math.cos(ph);
+      var a = px(x1, y1), b = px(x2, y2), c = px(x3, y3);
+      ctx.strokeStyle = s.colour; ctx.lineWidth = 2;
+      ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.lineTo(c[0], c[1]); ctx.stroke();
+      ctx.fillStyle = s.colour; ctx.fillText(s.id, 10, 16 + 14 * i);
+    });
+    clock.textContent = 't = ' + t.toFixed(2) + ' s, angles x' + gain.toFixed(0);
+  }
+  function tick(now) {
+    if (last !== null && playing) {
+      acc += (now - last) / 1000 * parseFloat(speedSel.value);
+      var dt = n > 1 ? D.t[1] - D.t[0] : 1;
+      while (acc >= dt) { acc -= dt; k = (k + 1) % n; }
+    }
+    last = now; draw(); window.requestAnimationFrame(tick);
+  }
+  play.addEventListener('click', function () { playing = !playing; play.textContent = playing ? 'pause' : 'play'; });
+  window.requestAnimationFrame(tick);
+})();"#;

@@ -1,0 +1,303 @@
+//! The report, `check` and `convergence` end to end: every SVG parses as XML and has one legend
+//! entry per series; the HTML is well-formed and references nothing external; the Markdown
+//! tables are snapshots (insta) with rounded numbers; bounds pass and fail with exit codes 0
+//! and 1, lower bounds work, and the JUnit XML is valid; the committed reports reproduce.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use quick_xml::events::Event;
+use quick_xml::reader::Reader;
+
+use solidpend::{report, run};
+
+use crate::helpers::shipped;
+
+fn solidpend() -> Command {
+    Command::cargo_bin("solidpend").unwrap()
+}
+
+fn scenario_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"))
+}
+
+/// Parses `text` as XML; returns every text node.
+fn xml_texts(text: &str) -> Vec<String> {
+    let mut reader = Reader::from_str(text);
+    let mut out = Vec::new();
+    loop {
+        match reader.read_event() {
+            Ok(Event::Eof) => return out,
+            Ok(Event::Text(t)) => out.push(t.unescape().unwrap().trim().to_string()),
+            Ok(_) => {}
+            Err(e) => panic!("not well-formed XML at {}: {e}", reader.buffer_position()),
+        }
+    }
+}
+
+fn run_into(dir: &Path, scenario: &str, extra: &[&str]) -> PathBuf {
+    solidpend()
+        .arg("run")
+        .arg(scenario_path(scenario))
+        .arg("--out")
+        .arg(dir)
+        .args(extra)
+        .assert()
+        .success();
+    dir.join(scenario)
+}
+
+fn check_report(folder: &Path, solvers: &[&str]) {
+    for (figure, curves) in [
+        ("timeseries.svg", solvers.len()),
+        ("phase.svg", solvers.len()),
+        ("errors.svg", solvers.len() - 1),
+        ("setup.svg", 4),
+    ] {
+        let texts = xml_texts(&std::fs::read_to_string(folder.join(figure)).unwrap());
+        let panels = match figure {
+            "timeseries.svg" | "errors.svg" => 4,
+            "phase.svg" => 2,
+            _ => 1,
+        };
+        if figure != "setup.svg" {
+            let ids: &[&str] = if figure == "errors.svg" {
+                &solvers[1..]
+            } else {
+                solvers
+            };
+            for id in ids {
+                let n = texts.iter().filter(|t| t == id).count();
+                assert_eq!(n, panels, "{figure}: legend entries for {id}");
+            }
+        }
+        let legend = texts
+            .iter()
+            .filter(|t| {
+                solvers.contains(&t.as_str())
+                    || t.starts_with("anchor")
+                    || t.starts_with("string")
+                    || *t == "body"
+                    || *t == "O2 to C"
+            })
+            .count();
+        assert_eq!(legend, curves * panels, "{figure}: {legend} legend entries");
+    }
+    let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
+    xml_texts(html.trim_start_matches("<!DOCTYPE html>"));
+    for external in ["src=", "href=", "@import", "url(", "<link"] {
+        assert!(
+            !html.contains(external),
+            "report.html references something external: {external}"
+        );
+    }
+    for id in solvers {
+        assert!(
+            html.contains(&format!("\"id\":\"{id}\"")),
+            "the animation lacks {id}"
+        );
+    }
+    let md = std::fs::read_to_string(folder.join("report.md")).unwrap();
+    assert!(md.contains("## Verdict") && md.contains("![timeseries.svg](timeseries.svg)"));
+}
+
+#[test]
+fn a_report_with_only_the_core_solvers() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = run_into(dir.path(), "fixed-anchor", &["--solvers", "rk4"]);
+    check_report(&folder, &["reference", "rk4"]);
+    let md = std::fs::read_to_string(folder.join("report.md")).unwrap();
+    assert!(
+        md.contains("- rk4 agrees with the exact equations: max error"),
+        "{md}"
+    );
+}
+
+#[test]
+fn a_report_with_every_solver() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = run_into(dir.path(), "paper-h200", &[]);
+    let all = [
+        "reference",
+        "rk4",
+        "paper-ode",
+        "rapier-distance",
+        "rapier-rope",
+        "rapier-multibody",
+        "series-printed",
+        "series-corrected",
+        "series-small-forcing",
+    ];
+    check_report(&folder, &all);
+    let md = std::fs::read_to_string(folder.join("report.md")).unwrap();
+    assert!(
+        md.contains("- series-printed disagrees with the exact equations"),
+        "{md}"
+    );
+    assert!(md.contains("which is why it saw agreement"), "{md}");
+    assert!(folder.join("diagnostics.svg").exists());
+}
+
+#[test]
+fn markdown_tables_are_stable() {
+    let prepared = run::prepare(shipped("fixed-anchor"), Some(&["rk4".into()])).unwrap();
+    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
+    insta::assert_snapshot!("fixed_anchor_inputs", report::inputs_table(&outcome));
+    insta::assert_snapshot!("fixed_anchor_errors", report::error_table(&outcome));
+    insta::assert_snapshot!("fixed_anchor_checks", report::check_table(&outcome));
+}
+
+fn check_text(text: &str, extra: &[&str]) -> (i32, String, PathBuf, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("case.toml");
+    std::fs::write(&file, text).unwrap();
+    let junit = dir.path().join("junit.xml");
+    let out = solidpend()
+        .arg("check")
+        .arg(&file)
+        .arg("--junit")
+        .arg(&junit)
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        junit,
+        dir,
+    )
+}
+
+const CHECKED: &str = "[string]\nlength = 1.0\n[body]\nmass = 1.0\ninertia = 0.1\ncom_distance = 0.5\n\
+    [anchor]\na = 0.0\nb = 0.0\nomega = 1.0\n[initial]\ntheta = 0.3\n[time]\nduration = 5.0\nsample = 0.05\n\
+    [solvers]\nrk4 = { dt = 1e-2 }\n";
+
+#[test]
+fn check_passes_and_fails_with_exit_codes_and_valid_junit() {
+    // RK4 at dt = 1e-2 over 5 s is off by about 1e-7 rad here.
+    let (code, out, junit, _d) = check_text(
+        &format!("{CHECKED}[check]\nrk4 = {{ theta = 1e-3, phi = 1e-3 }}\n"),
+        &[],
+    );
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("2 passed, 0 failed"), "{out}");
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    xml_texts(&xml);
+    assert!(xml.contains("tests=\"2\" failures=\"0\""), "{xml}");
+
+    let (code, out, junit, _d) = check_text(
+        &format!("{CHECKED}[check]\nrk4 = {{ theta = 1e-15 }}\n"),
+        &[],
+    );
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("FAIL") && out.contains("0 passed, 1 failed"),
+        "{out}"
+    );
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    xml_texts(&xml);
+    assert!(
+        xml.contains("failures=\"1\"") && xml.contains("<failure message=\"measured"),
+        "{xml}"
+    );
+}
+
+#[test]
+fn lower_bounds_pin_a_known_disagreement() {
+    // A lower bound far below the measured error passes; one far above fails.
+    let pinned = |min: &str, metric: &str| {
+        check_text(
+            &format!(
+                "{CHECKED}[check]\nrk4 = {{ phi = {{ min = {min}, metric = \"{metric}\" }} }}\n"
+            ),
+            &[],
+        )
+        .0
+    };
+    assert_eq!(pinned("1e-15", "max-abs"), 0);
+    assert_eq!(pinned("1e-3", "rms"), 1);
+    assert_eq!(pinned("1e-14", "relative"), 0);
+    // And a bad bound is bad input.
+    let (code, ..) = check_text(
+        &format!("{CHECKED}[check]\nrk4 = {{ omega = 1e-3 }}\n"),
+        &[],
+    );
+    assert_eq!(code, 2);
+    let (code, ..) = check_text(
+        &format!("{CHECKED}[check]\nreference = {{ theta = 1e-3 }}\n"),
+        &[],
+    );
+    assert_eq!(code, 2);
+    let (code, ..) = check_text(
+        &format!("{CHECKED}[check]\nrk4 = {{ theta = {{ min = 2.0, max = 1.0 }} }}\n"),
+        &[],
+    );
+    assert_eq!(code, 2);
+}
+
+#[test]
+fn convergence_prints_orders_and_writes_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("fixed-anchor.toml");
+    std::fs::write(&file, CHECKED).unwrap();
+    let out = solidpend()
+        .arg("convergence")
+        .arg(&file)
+        .args(["--solver", "rk4", "--levels", "3", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    // RK4 at dt = 1e-2, 5e-3, 2.5e-3 (errors 1e-7 down to 4e-10, well above the reference's
+    // 1e-12): two observed orders near 4.
+    let orders: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2)?.parse().ok())
+        .collect();
+    assert_eq!(orders.len(), 2, "{text}");
+    assert!(orders.iter().all(|o| (o - 4.0).abs() < 0.3), "{text}");
+    for f in ["convergence.svg", "work-precision.svg"] {
+        xml_texts(&std::fs::read_to_string(dir.path().join("fixed-anchor").join(f)).unwrap());
+    }
+}
+
+#[test]
+fn the_committed_reports_reproduce() {
+    // The shipped reports (regenerated by `cargo run --release -- run scenarios/paper-*.toml`)
+    // hold summary metrics that a fresh run must reproduce: the numerical solvers and series
+    // are deterministic, so 1e-9 relative (or 1e-15 absolute for round-off-size errors) leaves
+    // room only for compiler differences between the test and release builds.
+    for name in ["paper-h50", "paper-h200", "paper-h400", "paper-flywheel"] {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("reports/{name}/summary.json"));
+        let committed: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+        let prepared = run::prepare(shipped(name), None).unwrap();
+        let outcome = run::execute(prepared, &mut |_| {}).unwrap();
+        let fresh: serde_json::Value =
+            serde_json::from_slice(&solidpend::output::summary::render(&outcome)).unwrap();
+        for (a, b) in committed["solvers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(fresh["solvers"].as_array().unwrap())
+        {
+            assert_eq!(a["id"], b["id"]);
+            if a["error_vs_reference"].is_null() {
+                continue;
+            }
+            for q in ["theta", "phi", "theta_dot", "phi_dot"] {
+                let (x, y) = (
+                    a["error_vs_reference"][q]["max_abs"].as_f64().unwrap(),
+                    b["error_vs_reference"][q]["max_abs"].as_f64().unwrap(),
+                );
+                assert!(
+                    (x - y).abs() <= 1e-9 * x.abs() + 1e-15,
+                    "{name} {} {q}: committed {x:e}, fresh {y:e}",
+                    a["id"]
+                );
+            }
+        }
+    }
+}
