@@ -1,0 +1,158 @@
+//! Command-line interface: flag parsing (clap) and dispatch to the `run`, `check`,
+//! `convergence` and `explain` commands, each in its own file, with their text and JSON
+//! printing and the progress bar. Inputs are all validated before any solver runs, and outputs
+//! are written only once everything they depend on is known good.
+
+mod check;
+mod explain;
+mod progress;
+mod run;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use solidpend::error::{InputError, OutputError, SolveError};
+use solidpend::scenario::Scenario;
+
+#[derive(Parser)]
+#[command(
+    name = "solidpend",
+    version,
+    about = "Cross-validate the large-parameter solid pendulum model against independent solvers"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the scenarios' solvers and write DIR/<name>/<solver>.csv and summary.json.
+    Run {
+        /// Scenario files (TOML); with none, the embedded paper scenario with h = 200.
+        scenarios: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Only these solvers (comma-separated ids); `reference` always runs.
+        #[arg(long, value_delimiter = ',')]
+        solvers: Option<Vec<String>>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Run the scenarios and evaluate their [check] bounds: exit 0 when all pass, 1 when any fails.
+    Check {
+        /// Scenario files; with none, the embedded default.
+        scenarios: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        /// Also write the results as JUnit XML to this file.
+        #[arg(long)]
+        junit: Option<PathBuf>,
+    },
+    /// Rerun a fixed-step solver at dt, dt/2, ... and report the error and observed order per
+    /// level, with convergence and work-precision plots written to DIR/<name>/.
+    Convergence {
+        scenario: PathBuf,
+        /// The solver to refine (rk4, paper-ode or a rapier formulation); default rk4.
+        #[arg(long, default_value = "rk4")]
+        solver: String,
+        /// How many levels (dt, dt/2, ..., dt/2^(N-1)).
+        #[arg(long, default_value_t = 4)]
+        levels: u32,
+        /// Output folder for the plots.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+    },
+    /// Print derived groups, mode frequencies, resonance distances and warnings, without running.
+    Explain {
+        /// A scenario file; with none, the embedded default.
+        scenario: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Format {
+    Text,
+    Json,
+}
+
+/// Why a command failed, and so its exit code.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("some checks failed")]
+    ChecksFailed,
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Solve(_) | CliError::Output(_) | CliError::ChecksFailed => 1,
+        }
+    }
+}
+
+pub fn main() -> Result<(), CliError> {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap prints help/version itself and exits 0; usage errors exit 2.
+            e.exit();
+        }
+    };
+    match cli.command {
+        Command::Run {
+            scenarios,
+            out,
+            solvers,
+            format,
+        } => run::run_command(&scenarios, &out, solvers.as_deref(), format),
+        Command::Check {
+            scenarios,
+            format,
+            junit,
+        } => check::check_command(&scenarios, format, junit.as_deref()),
+        Command::Convergence {
+            scenario,
+            solver,
+            levels,
+            out,
+        } => check::convergence_command(&scenario, &solver, levels, &out),
+        Command::Explain { scenario, format } => {
+            let scenario = load_all(scenario.as_slice())?.remove(0);
+            print!("{}", explain::explain(&scenario, format));
+            Ok(())
+        }
+    }
+}
+
+pub(crate) fn load_all(paths: &[PathBuf]) -> Result<Vec<Scenario>, InputError> {
+    if paths.is_empty() {
+        return Ok(vec![Scenario::embedded_default()]);
+    }
+    let scenarios = paths
+        .iter()
+        .map(|p| Scenario::load(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, s) in scenarios.iter().enumerate() {
+        if let Some(other) = scenarios[..i].iter().find(|o| o.name == s.name) {
+            return Err(InputError::Argument {
+                message: format!(
+                    "{} and {} are both named `{}` and would write the same output folder",
+                    other.source, s.source, s.name
+                ),
+            });
+        }
+    }
+    Ok(scenarios)
+}

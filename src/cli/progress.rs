@@ -1,0 +1,50 @@
+//! The progress bar: on stderr, shown only once the work has lasted about a second, and never
+//! when stderr is not a terminal.
+
+use std::time::Duration;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// A progress bar on stderr that appears only once the work has lasted about a second, and
+/// never when stderr is not a terminal (indicatif hides it then).
+pub(super) struct Progress {
+    bar: ProgressBar,
+}
+
+impl Progress {
+    pub(super) fn new(total: u64) -> Progress {
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
+        bar.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        let delayed = bar.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_secs(1));
+            if !delayed.is_finished() {
+                delayed.set_draw_target(ProgressDrawTarget::stderr());
+                delayed.enable_steady_tick(Duration::from_millis(200));
+            }
+        });
+        Progress { bar }
+    }
+
+    pub(super) fn start(&self, scenario: &str, solver: &str) {
+        if self.bar.message().is_empty() {
+            self.bar.set_message(format!("{scenario}: {solver}"));
+        } else {
+            self.bar.inc(1);
+            self.bar.set_message(format!("{scenario}: {solver}"));
+        }
+    }
+
+    /// Runs `f` (which prints) with the bar cleared, so lines and bar do not interleave.
+    pub(super) fn suspend(&self, f: impl FnOnce()) {
+        self.bar.suspend(f);
+    }
+
+    pub(super) fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
