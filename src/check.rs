@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::compare::QUANTITIES;
+use crate::compare::{self, QUANTITIES};
 use crate::run::Outcome;
 
 /// Which error metric a bound limits.
@@ -95,13 +95,7 @@ pub fn evaluate(outcome: &Outcome) -> Vec<CheckResult> {
                     match b.metric {
                         Metric::MaxAbs => d.max_abs,
                         Metric::Rms => d.rms,
-                        Metric::Relative => {
-                            let amplitude = reference
-                                .states
-                                .iter()
-                                .fold(0.0_f64, |m, x| m.max(x[b.quantity].abs()));
-                            d.max_abs / amplitude
-                        }
+                        Metric::Relative => d.max_abs / compare::amplitude(reference, b.quantity),
                     }
                 })
                 .unwrap_or(f64::NAN);

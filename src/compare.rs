@@ -30,6 +30,20 @@ impl Serialize for ErrorMetrics {
     }
 }
 
+/// max |quantity `q`| over a trajectory: the response amplitude that relative errors use.
+pub fn amplitude(trajectory: &Trajectory, q: usize) -> f64 {
+    trajectory
+        .states
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(x[q].abs()))
+}
+
+/// The larger of the theta and phi max-abs differences (rad): one number per comparison, as
+/// convergence studies use it.
+pub fn angle_error(metrics: &ErrorMetrics) -> f64 {
+    metrics.0[0].max_abs.max(metrics.0[1].max_abs)
+}
+
 /// The differences of `other` against `reference`; both are on the same grid.
 pub fn against(reference: &Trajectory, other: &Trajectory) -> ErrorMetrics {
     debug_assert_eq!(reference.t.len(), other.t.len());

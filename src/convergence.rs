@@ -5,6 +5,7 @@
 
 use std::fmt::Write as _;
 
+use crate::compare;
 use crate::error::InputError;
 use crate::report::plot::{Curve, Panel, svg};
 use crate::run::Prepared;
@@ -43,16 +44,6 @@ fn with_dt(spec: &SolverSpec, dt_s: f64) -> Option<SolverSpec> {
     }
 }
 
-fn angle_error(reference: &Trajectory, t: &Trajectory) -> f64 {
-    reference
-        .states
-        .iter()
-        .zip(&t.states)
-        .fold(0.0_f64, |m, (a, b)| {
-            m.max((a[0] - b[0]).abs()).max((a[1] - b[1]).abs())
-        })
-}
-
 fn refine(
     prepared: &Prepared,
     reference: &Trajectory,
@@ -72,7 +63,7 @@ fn refine(
         let Ok(t) = solvers::run(&spec, &problem) else {
             break;
         };
-        let error = angle_error(reference, &t);
+        let error = compare::angle_error(&compare::against(reference, &t));
         let order = out.last().map(|l| (l.error / error).log2());
         out.push(Level {
             dt_s: dt,

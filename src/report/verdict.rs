@@ -4,7 +4,7 @@
 //! number.
 
 use super::sig;
-use crate::compare::QUANTITIES;
+use crate::compare::{self, QUANTITIES};
 use crate::run::{Outcome, SolverRun};
 
 /// Relative (to the response amplitude) max error below which a solver "agrees".
@@ -14,11 +14,7 @@ pub const DISAGREES: f64 = 5e-2;
 
 /// The reference's max |quantity| over the run: the response amplitude.
 pub fn amplitude(outcome: &Outcome, q: usize) -> f64 {
-    outcome.runs[0]
-        .trajectory
-        .states
-        .iter()
-        .fold(0.0_f64, |m, x| m.max(x[q].abs()))
+    compare::amplitude(&outcome.runs[0].trajectory, q)
 }
 
 /// The larger of the theta and phi errors relative to their amplitudes, and which it was.

@@ -90,6 +90,7 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
     );
     assert!(solvers[1]["cost"]["steps"].as_u64().unwrap() == 30_000);
     assert_eq!(summary["scenario"]["body"]["given"], "shape");
+    // eps = h/l = 0.5/0.5 with h from parry's centre of mass: 1 up to rounding.
     assert!((summary["groups"]["eps"].as_f64().unwrap() - 1.0).abs() < 1e-12);
     // No staging folder is left behind.
     let names: Vec<_> = std::fs::read_dir(dir.path())

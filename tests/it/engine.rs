@@ -3,6 +3,7 @@
 //! multibody's exact length, energy with a fixed anchor, the rope going slack when the exact
 //! model's tension turns negative, and rapier's own mass properties for a shape.
 
+use solidpend::compare;
 use solidpend::model::diagnostics;
 use solidpend::run;
 use solidpend::scenario::Scenario;
@@ -47,12 +48,7 @@ fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) ->
 
 /// max over samples of the larger of |theta| and |phi| errors.
 fn angle_error(reference: &Trajectory, other: &Trajectory) -> f64 {
-    reference
-        .states
-        .iter()
-        .zip(&other.states)
-        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
-        .fold(0.0, f64::max)
+    compare::angle_error(&compare::against(reference, other))
 }
 
 fn max_abs_column(t: &Trajectory, name: &str) -> f64 {

@@ -92,6 +92,7 @@ fn energy_minus_work_stays_constant_with_a_moving_anchor() {
             m.max((e - diagnostics::energy(&p, 0.0, &reference.states[0])).abs())
         });
     eprintln!("energy-work residual {worst:.3e} J; energy excursion {work_done:.3e} J");
+    // Measured 5.8 J against the 59 J scale; 1e-3 of it is far below and far above rounding.
     assert!(work_done > 1e-3 * energy_scale);
     // Measured 3.9e-13 J at rtol 1e-12 against a 59 J energy scale; the bound is 15x that.
     assert!(worst < 1e-13 * energy_scale, "residual {worst:e} J");

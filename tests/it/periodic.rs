@@ -105,6 +105,7 @@ fn tongue_params() -> Params {
 fn parametric_tongue_orbit_is_unstable_with_model_md_multiplier() {
     let p = tongue_params();
     let gr = Groups::new(&p);
+    // The construction is exact but for rounding of a few operations.
     assert!((gr.nu_slow - 0.4997).abs() < 1e-12 && (gr.mu - 0.5).abs() < 1e-12);
     let orbit = periodic::find(&p, &gr).unwrap();
     eprintln!("tongue: max |lambda| = {:.6}", orbit.max_modulus);

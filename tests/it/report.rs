@@ -117,18 +117,8 @@ fn a_report_with_only_the_core_solvers() {
 fn a_report_with_every_solver() {
     let dir = tempfile::tempdir().unwrap();
     let folder = run_into(dir.path(), "paper-h200", &[]);
-    let all = [
-        "reference",
-        "rk4",
-        "paper-ode",
-        "rapier-distance",
-        "rapier-rope",
-        "rapier-multibody",
-        "series-printed",
-        "series-corrected",
-        "series-small-forcing",
-    ];
-    check_report(&folder, &all);
+    // paper-h200 runs every solver this build knows.
+    check_report(&folder, solidpend::solvers::KNOWN_IDS);
     let md = std::fs::read_to_string(folder.join("report.md")).unwrap();
     assert!(
         md.contains("- series-printed disagrees with the exact equations"),
@@ -174,7 +164,8 @@ const CHECKED: &str = "[string]\nlength = 1.0\n[body]\nmass = 1.0\ninertia = 0.1
 
 #[test]
 fn check_passes_and_fails_with_exit_codes_and_valid_junit() {
-    // RK4 at dt = 1e-2 over 5 s is off by about 1e-7 rad here.
+    // RK4 at dt = 1e-2 over 5 s is off by 1.3e-6 rad in theta and 2.3e-6 in phi here
+    // (measured), far inside 1e-3 and far outside 1e-15.
     let (code, out, junit, _d) = check_text(
         &format!("{CHECKED}[check]\nrk4 = {{ theta = 1e-3, phi = 1e-3 }}\n"),
         &[],
@@ -204,7 +195,8 @@ fn check_passes_and_fails_with_exit_codes_and_valid_junit() {
 
 #[test]
 fn lower_bounds_pin_a_known_disagreement() {
-    // A lower bound far below the measured error passes; one far above fails.
+    // A lower bound far below the measured error passes; one far above fails (phi: max-abs
+    // 2.3e-6 rad, so RMS below that and relative about 1e-5, all measured on this scenario).
     let pinned = |min: &str, metric: &str| {
         check_text(
             &format!(
@@ -249,8 +241,9 @@ fn convergence_prints_orders_and_writes_plots() {
         .unwrap();
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    // RK4 at dt = 1e-2, 5e-3, 2.5e-3 (errors 1e-7 down to 4e-10, well above the reference's
-    // 1e-12): two observed orders near 4.
+    // RK4 at dt = 1e-2, 5e-3, 2.5e-3 (errors 2.3e-6 down to 1.1e-8, well above the
+    // reference's 1e-12): two observed orders near 4; measured 3.81 and 3.89, the next error
+    // term still showing at these coarse steps, so 0.3 of slack.
     let orders: Vec<f64> = text
         .lines()
         .filter_map(|l| l.split_whitespace().nth(2)?.parse().ok())

@@ -316,7 +316,7 @@ pub fn simulate(problem: &Problem, config: &EngineConfig) -> Result<Trajectory, 
         let (x, d) = read(&rig, p, t[i], states[i - 1][1]);
         if x.iter().any(|v| !v.is_finite()) {
             return Err(SolveError::Failed {
-                solver: format!("rapier-{:?}", config.string).to_lowercase(),
+                solver: crate::solvers::SolverSpec::Engine(*config).id().to_string(),
                 t_s: t[i],
                 message: "the engine's state is no longer finite".into(),
             });
