@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use crate::compare;
-use crate::error::InputError;
+use crate::error::{InputError, SolveError};
 use crate::report::plot::{Curve, Panel, svg};
 use crate::run::Prepared;
 use crate::solvers::{self, SolverSpec, Trajectory};
@@ -49,7 +49,7 @@ fn refine(
     reference: &Trajectory,
     spec: &SolverSpec,
     levels: u32,
-) -> Vec<Level> {
+) -> Result<Vec<Level>, SolveError> {
     let problem = prepared.problem();
     let dt0 = match spec {
         SolverSpec::Rk4 { dt_s } | SolverSpec::PaperOde { dt_s } => *dt_s,
@@ -60,9 +60,7 @@ fn refine(
     for k in 0..levels {
         let dt = dt0 / 2f64.powi(k as i32);
         let spec = with_dt(spec, dt).expect("fixed-step");
-        let Ok(t) = solvers::run(&spec, &problem) else {
-            break;
-        };
+        let t = solvers::run(&spec, &problem)?;
         let error = compare::angle_error(&compare::against(reference, &t));
         let order = out.last().map(|l| (l.error / error).log2());
         out.push(Level {
@@ -72,11 +70,20 @@ fn refine(
             wall_s: t.cost.wall_s,
         });
     }
-    out
+    Ok(out)
+}
+
+/// Why a study could not be made: a bad request (exit 2) or a solver that failed (exit 1).
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error(transparent)]
+    Solve(#[from] SolveError),
 }
 
 /// Runs the study of `solver` over `levels` halvings of its configured dt.
-pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, InputError> {
+pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, StudyError> {
     let sc = &prepared.scenario;
     let spec = sc.find_solver(solver).ok_or_else(|| InputError::Argument {
         message: format!(
@@ -87,18 +94,17 @@ pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, In
     if with_dt(spec, 1.0).is_none() {
         return Err(InputError::Argument {
             message: format!("--solver: `{solver}` has no fixed step to refine"),
-        });
+        }
+        .into());
     }
     if !(2..=12).contains(&levels) {
         return Err(InputError::Argument {
             message: format!("--levels: {levels} must be from 2 to 12"),
-        });
+        }
+        .into());
     }
-    let reference =
-        solvers::run(&sc.solvers[0], &prepared.problem()).map_err(|e| InputError::Argument {
-            message: format!("the reference failed: {e}"),
-        })?;
-    let main = refine(prepared, &reference, spec, levels);
+    let reference = solvers::run(&sc.solvers[0], &prepared.problem())?;
+    let main = refine(prepared, &reference, spec, levels)?;
     let work = sc
         .solvers
         .iter()
@@ -107,11 +113,11 @@ pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, In
             let levels = if s.id() == solver {
                 main.clone()
             } else {
-                refine(prepared, &reference, s, levels)
+                refine(prepared, &reference, s, levels)?
             };
-            (s.id().to_string(), levels)
+            Ok((s.id().to_string(), levels))
         })
-        .collect();
+        .collect::<Result<_, SolveError>>()?;
     Ok(Study {
         scenario: sc.name.clone(),
         solver: solver.to_string(),

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use solidpend::convergence::StudyError;
 use solidpend::run::{self, Prepared};
 use solidpend::scenario::Scenario;
 use solidpend::{check, output};
@@ -75,7 +76,10 @@ pub(super) fn convergence_command(
 ) -> Result<(), CliError> {
     let scenario = Scenario::load(path)?;
     let prepared = run::prepare(scenario, Some(&[]))?;
-    let study = solidpend::convergence::study(&prepared, solver, levels)?;
+    let study = solidpend::convergence::study(&prepared, solver, levels).map_err(|e| match e {
+        StudyError::Input(e) => CliError::Input(e),
+        StudyError::Solve(e) => CliError::Solve(e),
+    })?;
     print!("{}", study.table());
     let name = prepared.scenario.name.clone();
     let files = study.figures();
