@@ -22,14 +22,8 @@ use super::{Groups, Params, State};
 /// time `t` (s) and physical state `x`.
 pub fn accelerations(p: &Params, gr: &Groups, t: f64, x: &State) -> [f64; 2] {
     let e = p.l / p.h;
-    let w = p.omega;
-    // Physical -> paper variables: Theta = (l/h) theta, Theta' = dTheta/dtau = (l/h) theta_dot / w.
-    let th = e * x[0];
-    let ph = e * x[1];
-    let th_p = e * x[2] / w;
-    let ph_p = e * x[3] / w;
-    let tau = w * t;
-    let (stau, ctau) = tau.sin_cos();
+    let [th, ph, th_p, ph_p] = to_paper(p, x);
+    let (stau, ctau) = (p.omega * t).sin_cos();
     let Groups {
         delta,
         sigma,
@@ -59,11 +53,7 @@ pub fn accelerations(p: &Params, gr: &Groups, t: f64, x: &State) -> [f64; 2] {
                 - 0.5 * delta * ph * ph * stau
                 - sigma * ph * ctau);
 
-    let det = a11 * a22 - a12 * a21;
-    let th_pp = (r1 * a22 - a12 * r2) / det;
-    let ph_pp = (a11 * r2 - a21 * r1) / det;
-    // Paper -> physical: theta'' = (h/l) Theta'' w^2.
-    [th_pp * w * w / e, ph_pp * w * w / e]
+    to_physical(p, solve2([[a11, a12], [a21, a22]], [r1, r2]))
 }
 
 /// Physical second derivatives `[theta'', phi'']` (rad/s^2) of the *consistent* pair: (13)-(14)
@@ -81,10 +71,8 @@ pub fn accelerations(p: &Params, gr: &Groups, t: f64, x: &State) -> [f64; 2] {
 ///
 /// with theta = (h/l) Theta, phi = (h/l) Phi as in the printed pair.
 pub fn consistent_accelerations(p: &Params, gr: &Groups, e: f64, t: f64, x: &State) -> [f64; 2] {
-    let k = p.l / p.h;
-    let w = p.omega;
-    let (th, ph, th_p, ph_p) = (k * x[0], k * x[1], k * x[2] / w, k * x[3] / w);
-    let (stau, ctau) = (w * t).sin_cos();
+    let [th, ph, th_p, ph_p] = to_paper(p, x);
+    let (stau, ctau) = (p.omega * t).sin_cos();
     let Groups {
         delta,
         sigma,
@@ -106,8 +94,28 @@ pub fn consistent_accelerations(p: &Params, gr: &Groups, e: f64, t: f64, x: &Sta
     let r2 = -big_omega2 * ph + e * gamma * delta * stau - e2 * gamma * sigma * ph * ctau
         + e2 * big_omega2 * ph.powi(3) / 6.0
         + e3 * gamma * (th_p * th_p * th - th_p * th_p * ph - 0.5 * delta * ph * ph * stau);
-    let det = a11 * a22 - a12 * a21;
-    let th_pp = (r1 * a22 - a12 * r2) / det;
-    let ph_pp = (a11 * r2 - a21 * r1) / det;
-    [th_pp * w * w / k, ph_pp * w * w / k]
+    to_physical(p, solve2([[a11, a12], [a21, a22]], [r1, r2]))
+}
+
+/// Physical state -> the paper's variables [Theta, Phi, Theta', Phi'] (' = d/dtau), by the
+/// mapping theta = (h/l) Theta: Theta' = (l/h) theta_dot / w.
+fn to_paper(p: &Params, x: &State) -> [f64; 4] {
+    let k = p.l / p.h;
+    [k * x[0], k * x[1], k * x[2] / p.omega, k * x[3] / p.omega]
+}
+
+/// The paper's [Theta'', Phi''] -> physical [theta'', phi''] = (h/l) w^2 [Theta'', Phi''].
+fn to_physical(p: &Params, pp: [f64; 2]) -> [f64; 2] {
+    let k = p.h / p.l * p.omega * p.omega;
+    [k * pp[0], k * pp[1]]
+}
+
+/// The solution of the 2x2 system a x = r by Cramer's rule (det a is about 1 + e for the
+/// printed pair and 1 - mu for the consistent one at the small angles they are meant for).
+fn solve2(a: [[f64; 2]; 2], r: [f64; 2]) -> [f64; 2] {
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    [
+        (r[0] * a[1][1] - a[0][1] * r[1]) / det,
+        (a[0][0] * r[1] - a[1][0] * r[0]) / det,
+    ]
 }
