@@ -11,9 +11,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 use solidpend::periodic;
 use solidpend::scenario::Scenario;
-use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
 use solidpend::solvers::system::{ExactSystem, OdeSystem, PaperSystem};
-use solidpend::solvers::{self, Problem, SolverSpec, TimeGrid, rk4};
+use solidpend::solvers::{self, Problem, rk4};
+use solidpend::spec::{EngineConfig, Precision, SolverSpec, StringModel, TimeGrid};
 
 fn benches(c: &mut Criterion) {
     let sc = Scenario::embedded_default();
@@ -41,7 +41,7 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper-h200, 90 s");
     group.sample_size(20);
     for spec in &sc.solvers {
-        group.bench_function(spec.id(), |b| {
+        group.bench_function(spec.id().as_str(), |b| {
             b.iter(|| solvers::run(spec, &problem).unwrap())
         });
     }
@@ -68,12 +68,12 @@ fn benches(c: &mut Criterion) {
     };
     // What the report adds to a run: rendering report.md, report.html and the SVG figures of
     // the default scenario with every solver (nine trajectories of 1801 samples).
-    let prepared = solidpend::run::prepare(Scenario::embedded_default(), None).unwrap();
-    let outcome = solidpend::run::execute(prepared, &mut |_| {}).unwrap();
+    let prepared = solidpend::analysis::prepare(Scenario::embedded_default(), None).unwrap();
+    let outcome = solidpend::analysis::execute(prepared, &mut |_| {}).unwrap();
     let mut group = c.benchmark_group("report");
     group.sample_size(10);
     group.bench_function("render paper-h200, all solvers", |b| {
-        b.iter(|| solidpend::report::render(&outcome))
+        b.iter(|| solidpend::render::report::render(&outcome))
     });
     group.finish();
 

@@ -7,10 +7,10 @@
 
 use std::path::Path;
 
-use solidpend::run;
+use solidpend::analysis::{self, metrics};
 use solidpend::scenario::Scenario;
-use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
-use solidpend::solvers::{self, SolverSpec};
+use solidpend::solvers;
+use solidpend::spec::{EngineConfig, Precision, SolverSpec, StringModel};
 
 fn main() {
     let dts = [1.0 / 60.0, 1.0 / 240.0, 1.0 / 1000.0, 1.0 / 4000.0];
@@ -21,7 +21,7 @@ fn main() {
     for name in ["moderate", "paper-h50"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
         let scenario = Scenario::load(&path).unwrap();
-        let prepared = run::prepare(scenario, Some(&[])).unwrap();
+        let prepared = analysis::prepare(scenario, Some(&[])).unwrap();
         let problem = prepared.problem();
         let reference = solvers::run(&prepared.scenario.solvers[0], &problem).unwrap();
         for string in [
@@ -38,7 +38,8 @@ fn main() {
                         precision,
                     });
                     let t = solvers::run(&spec, &problem).unwrap();
-                    let e = solidpend::compare::against(&reference, &t);
+                    let amplitudes = metrics::amplitudes(&reference.states);
+                    let e = metrics::against(&reference.states, &t.states, &amplitudes);
                     println!(
                         "| {name} | {string:?} | {precision:?} | 1/{:.0} | {:.2e} | {:.2e} | {:.2} |",
                         1.0 / dt,

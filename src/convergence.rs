@@ -1,15 +1,14 @@
 //! Convergence studies: rerun a fixed-step solver at dt, dt/2, ... against the reference and
-//! report the error and observed order per level, with a convergence plot and a
-//! work-precision plot (error against wall time) of rk4 and every engine formulation the
-//! scenario configures.
+//! report the error and observed order per level, plus the same levels of rk4 and every
+//! engine formulation the scenario configures for a work-precision comparison. A study is
+//! many runs of the analysis' solvers; `render::convergence` draws it.
 
 use std::fmt::Write as _;
 
-use crate::compare;
+use crate::analysis::{Prepared, metrics};
 use crate::error::{InputError, SolveError};
-use crate::report::plot::{Curve, Panel, svg};
-use crate::run::Prepared;
-use crate::solvers::{self, SolverSpec, Trajectory};
+use crate::solvers::{self, Trajectory};
+use crate::spec::{SolverId, SolverKind, SolverSpec};
 
 /// One refinement level.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,22 +25,10 @@ pub struct Level {
 #[derive(Clone, Debug)]
 pub struct Study {
     pub scenario: String,
-    pub solver: String,
+    pub solver: SolverId,
     pub levels: Vec<Level>,
     /// (solver id, levels) for the work-precision plot.
-    pub work: Vec<(String, Vec<Level>)>,
-}
-
-fn with_dt(spec: &SolverSpec, dt_s: f64) -> Option<SolverSpec> {
-    match *spec {
-        SolverSpec::Rk4 { .. } => Some(SolverSpec::Rk4 { dt_s }),
-        SolverSpec::PaperOde { .. } => Some(SolverSpec::PaperOde { dt_s }),
-        SolverSpec::Engine(mut c) => {
-            c.dt_s = dt_s;
-            Some(SolverSpec::Engine(c))
-        }
-        _ => None,
-    }
+    pub work: Vec<(SolverId, Vec<Level>)>,
 }
 
 fn refine(
@@ -51,17 +38,14 @@ fn refine(
     levels: u32,
 ) -> Result<Vec<Level>, SolveError> {
     let problem = prepared.problem();
-    let dt0 = match spec {
-        SolverSpec::Rk4 { dt_s } | SolverSpec::PaperOde { dt_s } => *dt_s,
-        SolverSpec::Engine(c) => c.dt_s,
-        _ => unreachable!("refine takes fixed-step solvers"),
-    };
+    let dt0 = spec.dt_s().expect("refine takes fixed-step solvers");
+    let amplitudes = metrics::amplitudes(&reference.states);
     let mut out: Vec<Level> = Vec::new();
     for k in 0..levels {
         let dt = dt0 / 2f64.powi(k as i32);
-        let spec = with_dt(spec, dt).expect("fixed-step");
+        let spec = spec.with_dt(dt).expect("fixed-step");
         let t = solvers::run(&spec, &problem)?;
-        let error = compare::angle_error(&compare::against(reference, &t));
+        let error = metrics::against(&reference.states, &t.states, &amplitudes).angle_error();
         let order = out.last().map(|l| (l.error / error).log2());
         out.push(Level {
             dt_s: dt,
@@ -83,7 +67,7 @@ pub enum StudyError {
 }
 
 /// Runs the study of `solver` over `levels` halvings of its configured dt.
-pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, StudyError> {
+pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study, StudyError> {
     let sc = &prepared.scenario;
     let spec = sc.find_solver(solver).ok_or_else(|| InputError::Argument {
         message: format!(
@@ -91,7 +75,7 @@ pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, St
             sc.name
         ),
     })?;
-    if with_dt(spec, 1.0).is_none() {
+    if spec.dt_s().is_none() {
         return Err(InputError::Argument {
             message: format!("--solver: `{solver}` has no fixed step to refine"),
         }
@@ -108,19 +92,19 @@ pub fn study(prepared: &Prepared, solver: &str, levels: u32) -> Result<Study, St
     let work = sc
         .solvers
         .iter()
-        .filter(|s| matches!(s, SolverSpec::Rk4 { .. } | SolverSpec::Engine(_)))
+        .filter(|s| s.id() == SolverId::Rk4 || matches!(s.id().kind(), SolverKind::Engine { .. }))
         .map(|s| {
             let levels = if s.id() == solver {
                 main.clone()
             } else {
                 refine(prepared, &reference, s, levels)?
             };
-            Ok((s.id().to_string(), levels))
+            Ok((s.id(), levels))
         })
         .collect::<Result<_, SolveError>>()?;
     Ok(Study {
         scenario: sc.name.clone(),
-        solver: solver.to_string(),
+        solver,
         levels: main,
         work,
     })
@@ -147,42 +131,5 @@ impl Study {
             );
         }
         s
-    }
-
-    /// convergence.svg (error against dt) and work-precision.svg (error against wall time).
-    pub fn figures(&self) -> Vec<(String, Vec<u8>)> {
-        let curve = |name: &str, levels: &[Level], x: fn(&Level) -> f64| Curve {
-            name: name.to_string(),
-            points: levels.iter().map(|l| (x(l), l.error)).collect(),
-        };
-        let mut conv = Panel::new(
-            &format!("{}: error against dt", self.solver),
-            "dt [s]",
-            "max angle error [rad]",
-            vec![curve(&self.solver, &self.levels, |l| l.dt_s)],
-        );
-        conv.log_x = true;
-        conv.log_y = true;
-        let mut work = Panel::new(
-            "work-precision",
-            "wall time [s]",
-            "max angle error [rad]",
-            self.work
-                .iter()
-                .map(|(id, l)| curve(id, l, |l| l.wall_s.max(1e-7)))
-                .collect(),
-        );
-        work.log_x = true;
-        work.log_y = true;
-        vec![
-            (
-                "convergence.svg".into(),
-                svg(&[conv], 1, (700, 500)).into_bytes(),
-            ),
-            (
-                "work-precision.svg".into(),
-                svg(&[work], 1, (700, 500)).into_bytes(),
-            ),
-        ]
     }
 }

@@ -1,21 +1,28 @@
 //! solidpend cross-validates an analytic model of a rigid-body pendulum, a heavy solid hung on
 //! a short string whose top point moves on an ellipse, against independent numerical solvers.
 //!
-//! The data flow is one way: [`scenario`] (TOML) -> [`model`] (parameters, equations) ->
-//! [`solvers`] (trajectories on one time grid) -> [`compare`] (metrics) -> [`output`] (CSV,
-//! JSON). [`series`] holds the paper's analytic series and a valid expansion; [`periodic`] finds the exact periodic orbit the comparisons start from; [`run`] ties
-//! the stages together for the command line.
+//! The modules are layered; each imports only those below it (ARCHITECTURE.md states the
+//! rules and a test enforces them):
+//!
+//! - [`error`], [`model`]: typed errors; parameters, equations, groups, diagnostics.
+//! - [`spec`]: the vocabulary every layer speaks: the solver registry, bodies, quantities,
+//!   metrics and bounds.
+//! - [`series`]: the analytic series in closed form.
+//! - [`solvers`]: the implementations, each built from its spec.
+//! - [`scenario`]: TOML -> a validated [`scenario::Scenario`].
+//! - [`periodic`]: the exact periodic orbit and its Floquet multipliers.
+//! - [`analysis`]: a scenario -> an [`analysis::Analysis`] (runs, metrics, warnings, checks).
+//! - [`convergence`]: studies made of many runs.
+//! - [`render`]: every output format, pure; [`output`]: writing the bytes into place.
 
-pub mod check;
-pub mod compare;
+pub mod analysis;
 pub mod convergence;
 pub mod error;
 pub mod model;
 pub mod output;
 pub mod periodic;
-pub mod report;
-pub mod run;
+pub mod render;
 pub mod scenario;
 pub mod series;
 pub mod solvers;
-pub mod warnings;
+pub mod spec;

@@ -11,8 +11,9 @@ use num_dual::Dual64;
 use serde::Serialize;
 
 use crate::model::{Groups, Params, State, equations};
+use crate::solvers::dop853;
 use crate::solvers::system::OdeSystem;
-use crate::solvers::{Tolerances, dop853};
+use crate::spec::Tolerances;
 
 /// Newton stops when |Flow_T(x0) - x0|_inf <= RESIDUAL_TOL |x0|_inf (the spec's 1e-10 relative).
 pub const RESIDUAL_TOL: f64 = 1e-10;

@@ -1,12 +1,14 @@
 //! `solidpend check` (evaluate `[check]` bounds, print a row each, JUnit XML) and
 //! `solidpend convergence` (dt-halving study and its plots).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use solidpend::analysis::{self, Analysis, CheckResult, Prepared};
 use solidpend::convergence::StudyError;
-use solidpend::run::{self, Prepared};
+use solidpend::output;
+use solidpend::render::{self, tables};
 use solidpend::scenario::Scenario;
-use solidpend::{check, output};
+use solidpend::spec::SolverId;
 
 use super::progress::Progress;
 use super::{CliError, Format, load_all};
@@ -14,75 +16,79 @@ use super::{CliError, Format, load_all};
 pub(super) fn check_command(
     paths: &[PathBuf],
     format: Format,
-    junit: Option<&std::path::Path>,
+    junit: Option<&Path>,
 ) -> Result<(), CliError> {
     let prepared = load_all(paths)?
         .into_iter()
-        .map(|s| run::prepare(s, None))
+        .map(|s| analysis::prepare(s, None))
         .collect::<Result<Vec<Prepared>, _>>()?;
     let total: usize = prepared.iter().map(|p| p.specs.len()).sum();
     let progress = Progress::new(total as u64);
-    let mut results = Vec::new();
+    let mut analyses: Vec<Analysis> = Vec::new();
     for p in prepared {
         let name = p.scenario.name.clone();
         if p.scenario.checks.is_empty() {
             progress.suspend(|| eprintln!("warning: {name}: no [check] table; nothing to check"));
             continue;
         }
-        let outcome = run::execute(p, &mut |id| progress.start(&name, id))?;
-        results.extend(check::evaluate(&outcome));
+        analyses.push(analysis::execute(p, &mut |id| {
+            progress.start(&name, id.as_str())
+        })?);
     }
     progress.finish();
+    let per_scenario: Vec<(&str, &[CheckResult])> = analyses
+        .iter()
+        .map(|a| (a.scenario.name.as_str(), a.checks.as_slice()))
+        .collect();
     if let Some(path) = junit {
-        output::write_file(path, check::junit(&results).as_bytes())?;
+        output::write_file(path, render::junit::render(&per_scenario).as_bytes())?;
     }
+    let rows: Vec<(&str, &CheckResult)> = per_scenario
+        .iter()
+        .flat_map(|(name, results)| results.iter().map(move |r| (*name, r)))
+        .collect();
+    let failed = rows.iter().filter(|(_, r)| !r.passed()).count();
     match format {
         Format::Text => {
-            println!(
-                "{:<16} {:<22} {:<10} {:<9} {:>11}  {:<22} result",
-                "scenario", "solver", "quantity", "metric", "measured", "bound"
-            );
-            for r in &results {
-                println!(
-                    "{:<16} {:<22} {:<10} {:<9} {:>11.3e}  {:<22} {}",
-                    r.scenario,
-                    r.solver,
-                    r.quantity,
-                    r.metric.name(),
-                    r.measured,
-                    r.bound_text(),
-                    if r.pass { "pass" } else { "FAIL" }
-                );
-            }
-            let failed = results.iter().filter(|r| !r.pass).count();
-            println!("{} passed, {failed} failed", results.len() - failed);
+            print!("{}", tables::checks(&rows, true).text(""));
+            println!("{} passed, {failed} failed", rows.len() - failed);
         }
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&results).expect("serializable")
-        ),
+        Format::Json => {
+            let json: Vec<_> = rows
+                .iter()
+                .map(|(name, r)| {
+                    let mut v = serde_json::to_value(r).expect("serializable");
+                    v["scenario"] = serde_json::json!(name);
+                    v
+                })
+                .collect();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&json).expect("serializable")
+            );
+        }
     }
-    if results.iter().any(|r| !r.pass) {
+    if failed > 0 {
         return Err(CliError::ChecksFailed);
     }
     Ok(())
 }
 
 pub(super) fn convergence_command(
-    path: &std::path::Path,
-    solver: &str,
+    path: &Path,
+    solver: SolverId,
     levels: u32,
-    out: &std::path::Path,
+    out: &Path,
 ) -> Result<(), CliError> {
     let scenario = Scenario::load(path)?;
-    let prepared = run::prepare(scenario, Some(&[]))?;
+    let prepared = analysis::prepare(scenario, Some(&[]))?;
     let study = solidpend::convergence::study(&prepared, solver, levels).map_err(|e| match e {
         StudyError::Input(e) => CliError::Input(e),
         StudyError::Solve(e) => CliError::Solve(e),
     })?;
     print!("{}", study.table());
     let name = prepared.scenario.name.clone();
-    let files = study.figures();
+    let files = render::convergence::figures(&study);
     let dir = out.join(&name);
     for (file, bytes) in &files {
         output::write_file(&dir.join(file), bytes)?;

@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 
 use serde_json::json;
 
+use solidpend::analysis::warnings;
 use solidpend::scenario::{Initial, Scenario};
-use solidpend::warnings;
 
 use super::Format;
 
@@ -66,11 +66,11 @@ pub(super) fn explain(sc: &Scenario, format: Format) -> String {
     );
     let initial = match sc.initial {
         Initial::Periodic => "the exact periodic orbit (Newton shooting)".to_string(),
-        Initial::Series { series } => format!("the {} series at t = 0", series.name()),
+        Initial::Series { series } => format!("the {} series at t = 0", series.variant),
         Initial::State { state } => format!("{state:?}"),
     };
     let _ = writeln!(s, "initial state: {initial}");
-    let ids: Vec<_> = sc.solvers.iter().map(|s| s.id()).collect();
+    let ids: Vec<_> = sc.solvers.iter().map(|s| s.id().as_str()).collect();
     let _ = writeln!(s, "solvers: {}", ids.join(", "));
     if warnings.is_empty() {
         let _ = writeln!(s, "warnings: none");

@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use solidpend::error::{InputError, OutputError, SolveError};
 use solidpend::scenario::Scenario;
+use solidpend::spec::SolverId;
 
 #[derive(Parser)]
 #[command(
@@ -36,8 +37,8 @@ enum Command {
         #[arg(long, default_value = "reports")]
         out: PathBuf,
         /// Only these solvers (comma-separated ids); `reference` always runs.
-        #[arg(long, value_delimiter = ',')]
-        solvers: Option<Vec<String>>,
+        #[arg(long, value_delimiter = ',', value_parser = parse_solver)]
+        solvers: Option<Vec<SolverId>>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -56,8 +57,8 @@ enum Command {
     Convergence {
         scenario: PathBuf,
         /// The solver to refine (rk4, paper-ode or a rapier formulation); default rk4.
-        #[arg(long, default_value = "rk4")]
-        solver: String,
+        #[arg(long, default_value = "rk4", value_parser = parse_solver)]
+        solver: SolverId,
         /// How many levels (dt, dt/2, ..., dt/2^(N-1)).
         #[arg(long, default_value_t = 4)]
         levels: u32,
@@ -127,13 +128,23 @@ pub fn main() -> Result<(), CliError> {
             solver,
             levels,
             out,
-        } => check::convergence_command(&scenario, &solver, levels, &out),
+        } => check::convergence_command(&scenario, solver, levels, &out),
         Command::Explain { scenario, format } => {
             let scenario = load_all(scenario.as_slice())?.remove(0);
             print!("{}", explain::explain(&scenario, format));
             Ok(())
         }
     }
+}
+
+/// A solver id from the command line; the message lists every id this build knows.
+fn parse_solver(s: &str) -> Result<SolverId, String> {
+    s.parse().map_err(|_| {
+        format!(
+            "unknown solver `{s}`; known solvers are {}",
+            SolverId::list()
+        )
+    })
 }
 
 pub(crate) fn load_all(paths: &[PathBuf]) -> Result<Vec<Scenario>, InputError> {

@@ -1,28 +1,12 @@
-//! Outputs of a run. Each format is a pure function from an [`Outcome`] to bytes
-//! ([`csv`], [`summary`], and the report in [`crate::report`]); [`write_scenario`] is the one function that touches the file system.
-//! A scenario's folder is written whole into a temporary sibling and renamed into place, so a
-//! reader never sees a half-written set and a failed write leaves the previous one intact.
-
-pub mod csv;
-pub mod summary;
+//! Writing bytes into place: the only functions that touch the file system. The formats are
+//! rendered elsewhere (`render`), as pure functions. A scenario's folder is written whole into
+//! a temporary sibling and renamed into place, so a reader never sees a half-written set and a
+//! failed write leaves the previous one intact.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::error::OutputError;
-use crate::run::Outcome;
-
-/// The files of one scenario's output folder, name and contents.
-pub fn render(outcome: &Outcome) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = outcome
-        .runs
-        .iter()
-        .map(|r| (format!("{}.csv", r.spec.id()), csv::render(&r.trajectory)))
-        .collect();
-    files.push(("summary.json".into(), summary::render(outcome)));
-    files.extend(crate::report::render(outcome));
-    files
-}
 
 /// Writes `files` as the folder `out_dir/name`, replacing any previous one atomically.
 pub fn write_scenario(

@@ -2,11 +2,10 @@
 //! `[body.shape]` whose outline is checked (kind, sizes, convexity, attachment point) before
 //! parry2d computes its mass properties.
 
-use super::Body;
-use super::raw::RawBody;
-use super::shape::{self, Shape, ShapeKind};
-use super::validate::Check;
+use super::raw::{RawBody, RawShapeKind};
+use super::rules::Check;
 use crate::error::InputError;
+use crate::spec::{self, Body, Shape, ShapeKind};
 
 /// The body's kind of description and (m, J, h).
 pub(super) fn body(c: &Check, raw: RawBody) -> Result<(Body, f64, f64, f64), InputError> {
@@ -25,7 +24,7 @@ pub(super) fn body(c: &Check, raw: RawBody) -> Result<(Body, f64, f64, f64), Inp
                      com_distance, or a shape",
                 ));
             }
-            let kind = shape_kind(c, &s.kind, s.radius, s.half_extents, s.points)?;
+            let kind = shape_kind(c, s.kind, s.radius, s.half_extents, s.points)?;
             let density = c.positive("body.shape.density", s.density)?;
             let attach = c.point("body.shape.attach", s.attach)?;
             let shape = Shape::new(kind, density, attach);
@@ -82,22 +81,27 @@ fn shape_size(shape: &Shape) -> f64 {
 
 fn shape_kind(
     c: &Check,
-    kind: &str,
+    kind: RawShapeKind,
     radius: Option<f64>,
     half_extents: Option<[f64; 2]>,
     points: Option<Vec<[f64; 2]>>,
 ) -> Result<ShapeKind, InputError> {
     let unused = |key: &str, present: bool| -> Result<(), InputError> {
         if present {
-            Err(c.invalid(key, "(given)", format!("is not used by kind = {kind:?}")))
+            Err(c.invalid(key, "(given)", format!("is not used by kind = \"{kind}\"")))
         } else {
             Ok(())
         }
     };
-    let required =
-        |key: &str| c.invalid(key, "(missing)", format!("is required by kind = {kind:?}"));
+    let required = |key: &str| {
+        c.invalid(
+            key,
+            "(missing)",
+            format!("is required by kind = \"{kind}\""),
+        )
+    };
     match kind {
-        "ball" => {
+        RawShapeKind::Ball => {
             unused("body.shape.half_extents", half_extents.is_some())?;
             unused("body.shape.points", points.is_some())?;
             let r = radius.ok_or_else(|| required("body.shape.radius"))?;
@@ -105,7 +109,7 @@ fn shape_kind(
                 radius: c.positive("body.shape.radius", r)?,
             })
         }
-        "cuboid" => {
+        RawShapeKind::Cuboid => {
             unused("body.shape.radius", radius.is_some())?;
             unused("body.shape.points", points.is_some())?;
             let [hx, hy] = half_extents.ok_or_else(|| required("body.shape.half_extents"))?;
@@ -116,7 +120,7 @@ fn shape_kind(
                 ],
             })
         }
-        "polygon" => {
+        RawShapeKind::Polygon => {
             unused("body.shape.radius", radius.is_some())?;
             unused("body.shape.half_extents", half_extents.is_some())?;
             let mut pts = points.ok_or_else(|| required("body.shape.points"))?;
@@ -130,10 +134,10 @@ fn shape_kind(
             for (i, p) in pts.iter().enumerate() {
                 c.point(&format!("body.shape.points[{i}]"), *p)?;
             }
-            if shape::signed_area2(&pts) < 0.0 {
+            if spec::signed_area2(&pts) < 0.0 {
                 pts.reverse();
             }
-            if !shape::is_strictly_convex_ccw(&pts) {
+            if !spec::is_strictly_convex_ccw(&pts) {
                 return Err(c.invalid(
                     "body.shape.points",
                     format!("{pts:?}"),
@@ -142,10 +146,5 @@ fn shape_kind(
             }
             Ok(ShapeKind::Polygon { points: pts })
         }
-        other => Err(c.invalid(
-            "body.shape.kind",
-            format!("{other:?}"),
-            "must be one of \"ball\", \"cuboid\", \"polygon\"",
-        )),
     }
 }

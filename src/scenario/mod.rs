@@ -1,13 +1,15 @@
 //! Scenario files: the TOML interface of solidpend (documented key by key in
 //! `scenarios/README.md`). A file is parsed into the raw structures of [`raw`], then validated
-//! once, in [`validate`] (the `[body]` table in [`body`]), into a [`Scenario`] whose every field is known good. Every rejection
-//! names the file, the key path, the value and the rule.
+//! once, in [`validate`] (the `[body]` table in [`body`], `[solvers].series` in [`series`],
+//! `[check]` in [`checks`], the shared rules in [`rules`]), into a [`Scenario`] made of
+//! [`crate::spec`] types whose every field is known good. Every rejection names the file, the
+//! key path, the value and the rule.
 
 mod body;
 mod checks;
 mod raw;
+mod rules;
 mod series;
-mod shape;
 mod validate;
 
 use std::path::Path;
@@ -16,9 +18,10 @@ use serde::Serialize;
 
 use crate::error::InputError;
 use crate::model::{Groups, Params, State};
-use crate::solvers::{SolverSpec, TimeGrid};
+use crate::spec::{Body, Bound, SeriesSpec, SolverId, SolverSpec, TimeGrid};
 
-pub use shape::{Shape, ShapeKind};
+pub use series::{DEFAULT_MIN_DENOMINATOR, DEFAULT_ORDER};
+pub use validate::{DEFAULT_G, DEFAULT_REFERENCE, MAX_SAMPLES, MAX_STEPS, MAX_SUBSTEPS};
 
 /// The scenario run when `solidpend run` is given none: the paper's rod with h = 200.
 pub const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/paper-h200.toml");
@@ -40,15 +43,15 @@ pub struct Scenario {
     pub body: Body,
     pub initial: Initial,
     pub time: TimeGrid,
-    /// The solvers to run, `reference` first.
+    /// The solvers to run, in registry order (`reference` first).
     pub solvers: Vec<SolverSpec>,
     /// The `[check]` bounds, for `solidpend check`.
-    pub checks: Vec<crate::check::Bound>,
+    pub checks: Vec<Bound>,
 }
 
 impl Scenario {
-    /// Every series variant this scenario uses, as a solver or as its initial state.
-    pub fn series_variants(&self) -> Vec<crate::series::Variant> {
+    /// Every series this scenario uses, as a solver or as its initial state.
+    pub fn series_specs(&self) -> Vec<SeriesSpec> {
         let mut out: Vec<_> = self
             .solvers
             .iter()
@@ -66,16 +69,6 @@ impl Scenario {
     }
 }
 
-/// How the body's mass properties were given.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "given", rename_all = "kebab-case")]
-pub enum Body {
-    /// `mass`, `inertia` and `com_distance` directly.
-    MassProperties,
-    /// A shape whose mass properties parry2d computed.
-    Shape(Shape),
-}
-
 /// Where the numerical solvers start.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(tag = "from", rename_all = "kebab-case")]
@@ -85,7 +78,7 @@ pub enum Initial {
     /// The exact periodic orbit, found by Newton shooting.
     Periodic,
     /// The state of this series at t = 0.
-    Series { series: crate::series::Variant },
+    Series { series: SeriesSpec },
 }
 
 impl Scenario {
@@ -132,7 +125,7 @@ impl Scenario {
     }
 
     /// The spec of solver `id`, if this scenario configures it.
-    pub fn find_solver(&self, id: &str) -> Option<&SolverSpec> {
+    pub fn find_solver(&self, id: SolverId) -> Option<&SolverSpec> {
         self.solvers.iter().find(|s| s.id() == id)
     }
 }

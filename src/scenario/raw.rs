@@ -1,10 +1,24 @@
 //! The scenario file exactly as written: serde structures that mirror the TOML, with unknown
-//! keys rejected. Nothing here is checked beyond types; `validate` turns these into a
+//! keys rejected and every choice (shape kind, `initial.from`, string models, precisions,
+//! series variants, check solvers, quantities and metrics) deserialized straight into its enum,
+//! so that a wrong value is refused with the list of valid ones generated from the enum.
+//! Nothing here is checked beyond types; `validate` turns these into a
 //! [`Scenario`](super::Scenario).
 
 use std::collections::BTreeMap;
+use std::fmt;
+use std::marker::PhantomData;
+use std::str::FromStr;
+use std::sync::LazyLock;
 
 use serde::Deserialize;
+use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer, StrDeserializer};
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
+use strum::VariantNames;
+
+use crate::spec::{
+    Metric, Precision, Quantity, SeriesVariant, SolverId, SolverKind, StringModel, Tolerances,
+};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -19,13 +33,11 @@ pub struct RawScenario {
     pub time: RawTime,
     pub solvers: Option<RawSolvers>,
     /// `[check.<solver>] <quantity> = bound`: CI regression bounds.
-    pub check: Option<BTreeMap<String, BTreeMap<String, RawBound>>>,
+    pub check: Option<RawChecks>,
 }
 
-/// A bound on one error metric, as written: a number (an upper limit on the max-abs error) or
-/// a table `{ max, min, metric }`. Kept as a TOML value so that `checks` can say exactly what
-/// is wrong with it.
-pub type RawBound = toml::Value;
+/// `[check]`: per solver, per quantity, a bound.
+pub type RawChecks = BTreeMap<Key<SolverId>, BTreeMap<Key<Quantity>, RawBound>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -42,10 +54,20 @@ pub struct RawBody {
     pub shape: Option<RawShape>,
 }
 
+/// The outline kinds a `[body.shape]` may name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, strum::Display)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum RawShapeKind {
+    Ball,
+    Cuboid,
+    Polygon,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawShape {
-    pub kind: String,
+    pub kind: RawShapeKind,
     pub radius: Option<f64>,
     pub half_extents: Option<[f64; 2]>,
     pub points: Option<Vec<[f64; 2]>>,
@@ -61,10 +83,34 @@ pub struct RawAnchor {
     pub omega: f64,
 }
 
+/// Where the numerical solvers start, as `initial.from` names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, strum::Display)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum InitialFrom {
+    State,
+    Periodic,
+    SeriesPrinted,
+    SeriesCorrected,
+    SeriesSmallForcing,
+}
+
+impl InitialFrom {
+    /// The series this choice starts from, if it names one.
+    pub fn series(self) -> Option<SeriesVariant> {
+        match self {
+            InitialFrom::SeriesPrinted => Some(SeriesVariant::Printed),
+            InitialFrom::SeriesCorrected => Some(SeriesVariant::Corrected),
+            InitialFrom::SeriesSmallForcing => Some(SeriesVariant::SmallForcing),
+            InitialFrom::State | InitialFrom::Periodic => None,
+        }
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawInitial {
-    pub from: Option<String>,
+    pub from: Option<InitialFrom>,
     pub theta: Option<f64>,
     pub phi: Option<f64>,
     pub theta_dot: Option<f64>,
@@ -78,21 +124,63 @@ pub struct RawTime {
     pub sample: f64,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The `[solvers]` table: `reference`, `rapier` and `series` have tables of their own; every
+/// fixed-step solver of the registry is configured under its id (`rk4 = { dt }`).
+#[derive(Debug, Default)]
 pub struct RawSolvers {
-    pub reference: Option<RawTolerances>,
-    pub rk4: Option<RawFixedStep>,
-    #[serde(rename = "paper-ode")]
-    pub paper_ode: Option<RawFixedStep>,
+    pub reference: Option<Tolerances>,
+    /// The fixed-step solvers, in the order given.
+    pub fixed: Vec<(SolverId, RawFixedStep)>,
     pub rapier: Option<RawRapier>,
     pub series: Option<RawSeries>,
+}
+
+/// The keys `[solvers]` accepts, generated from the registry.
+static SOLVER_KEYS: LazyLock<Vec<&'static str>> = LazyLock::new(|| {
+    let mut keys = vec!["reference"];
+    keys.extend(
+        SolverId::all()
+            .filter(|id| id.kind() == SolverKind::FixedStep)
+            .map(SolverId::as_str),
+    );
+    keys.extend(["rapier", "series"]);
+    keys
+});
+
+impl<'de> Deserialize<'de> for RawSolvers {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawSolvers;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a table of solver settings")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawSolvers, A::Error> {
+                let mut out = RawSolvers::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "reference" => out.reference = Some(map.next_value()?),
+                        "rapier" => out.rapier = Some(map.next_value()?),
+                        "series" => out.series = Some(map.next_value()?),
+                        other => match other.parse::<SolverId>() {
+                            Ok(id) if id.kind() == SolverKind::FixedStep => {
+                                out.fixed.push((id, map.next_value()?));
+                            }
+                            _ => return Err(de::Error::unknown_field(other, &SOLVER_KEYS)),
+                        },
+                    }
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_map(V)
+    }
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawSeries {
-    pub variants: Option<Vec<String>>,
+    pub variants: Option<Vec<SeriesVariant>>,
     pub order: Option<i64>,
     pub min_denominator: Option<f64>,
 }
@@ -102,19 +190,92 @@ pub struct RawSeries {
 pub struct RawRapier {
     pub dt: f64,
     pub substeps: Option<i64>,
-    pub strings: Option<Vec<String>>,
-    pub precision: Option<String>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTolerances {
-    pub rtol: f64,
-    pub atol: f64,
+    pub strings: Option<Vec<StringModel>>,
+    /// `"f64"`, `"f32"` or a list of both.
+    pub precision: Option<OneOrMany<Precision>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawFixedStep {
     pub dt: f64,
+}
+
+/// A table key that names an enum value. Read as a string first, so that the key path in a
+/// message keeps the key's name (serde_path_to_error records only string keys), then parsed;
+/// an unknown name is refused with the list generated from the enum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Key<T>(pub T);
+
+impl<'de, T: FromStr + VariantNames> Deserialize<'de> for Key<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse()
+            .map(Key)
+            .map_err(|_| de::Error::unknown_variant(&s, T::VARIANTS))
+    }
+}
+
+/// A value written either alone or as a list (`precision = "f32"` or `["f64", "f32"]`).
+#[derive(Debug)]
+pub struct OneOrMany<T>(pub Vec<T>);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for OneOrMany<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = OneOrMany<T>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a value or a list of values")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                T::deserialize(StrDeserializer::<E>::new(v)).map(|t| OneOrMany(vec![t]))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+                Vec::<T>::deserialize(SeqAccessDeserializer::new(seq)).map(OneOrMany)
+            }
+        }
+        d.deserialize_any(V(PhantomData))
+    }
+}
+
+/// A bound as written: a number (an upper limit on the max-abs error) or a table
+/// `{ max, min, metric }`. Deserialized by hand rather than as an untagged enum, so that an
+/// error inside the table (an unknown key, a misspelt metric) keeps serde's precise message.
+#[derive(Debug, PartialEq)]
+pub enum RawBound {
+    Max(f64),
+    Table(RawBoundTable),
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBoundTable {
+    pub max: Option<f64>,
+    pub min: Option<f64>,
+    pub metric: Option<Metric>,
+}
+
+impl<'de> Deserialize<'de> for RawBound {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawBound;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a number (an upper limit on the max-abs error) or a table { max, min, metric }",
+                )
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawBound, E> {
+                Ok(RawBound::Max(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawBound, E> {
+                Ok(RawBound::Max(v as f64))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RawBound, A::Error> {
+                RawBoundTable::deserialize(MapAccessDeserializer::new(map)).map(RawBound::Table)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }

@@ -4,10 +4,10 @@
 
 use super::Initial;
 use super::raw::RawSeries;
-use super::validate::Check;
+use super::rules::Check;
 use crate::error::InputError;
 use crate::model::Groups;
-use crate::series::Variant;
+use crate::spec::{SeriesSpec, SeriesVariant};
 
 /// The default guard: a denominator smaller than this in magnitude amplifies the forcing more
 /// than a thousandfold, far outside any expansion's reach.
@@ -18,7 +18,7 @@ pub const DEFAULT_ORDER: i64 = 3;
 /// The validated `[solvers].series` table (defaults when absent).
 pub(super) struct SeriesConfig {
     /// The variants to run as solvers, in the order given.
-    pub variants: Vec<Variant>,
+    pub specs: Vec<SeriesSpec>,
     pub order: u8,
     pub min_denominator: f64,
 }
@@ -33,50 +33,26 @@ pub(super) fn config(c: &Check, raw: Option<&RawSeries>) -> Result<SeriesConfig,
         Some(v) => c.positive("solvers.series.min_denominator", v)?,
         None => DEFAULT_MIN_DENOMINATOR,
     };
-    let mut variants = Vec::new();
+    let mut specs = Vec::new();
     if let Some(raw) = raw {
-        let names = raw.variants.clone().unwrap_or_else(|| {
-            ["printed", "corrected", "small-forcing"]
-                .map(String::from)
-                .to_vec()
+        let variants = raw.variants.clone().unwrap_or_else(|| {
+            vec![
+                SeriesVariant::Printed,
+                SeriesVariant::Corrected,
+                SeriesVariant::SmallForcing,
+            ]
         });
-        if names.is_empty() {
-            return Err(c.invalid(
-                "solvers.series.variants",
-                "[]",
-                "must name at least one variant",
-            ));
-        }
-        for (i, name) in names.iter().enumerate() {
-            let key = format!("solvers.series.variants[{i}]");
-            let variant = variant(name, order).ok_or_else(|| {
-                c.invalid(
-                    &key,
-                    format!("{name:?}"),
-                    "must be one of \"printed\", \"corrected\", \"small-forcing\"",
-                )
-            })?;
-            if variants.contains(&variant) {
-                return Err(c.invalid(&key, format!("{name:?}"), "is listed twice"));
-            }
-            variants.push(variant);
-        }
+        c.distinct("solvers.series.variants", &variants)?;
+        specs = variants
+            .into_iter()
+            .map(|variant| SeriesSpec { variant, order })
+            .collect();
     }
     Ok(SeriesConfig {
-        variants,
+        specs,
         order,
         min_denominator,
     })
-}
-
-/// The variant called `name`, small-forcing at `order`.
-pub(super) fn variant(name: &str, order: u8) -> Option<Variant> {
-    match name {
-        "printed" => Some(Variant::Printed),
-        "corrected" => Some(Variant::Corrected),
-        "small-forcing" => Some(Variant::SmallForcing { order }),
-        _ => None,
-    }
 }
 
 /// Refuses any used variant whose denominators come within `min_denominator` of zero.
@@ -86,8 +62,8 @@ pub(super) fn guard(
     config: &SeriesConfig,
     initial: &Initial,
 ) -> Result<(), InputError> {
-    let mut used: Vec<(String, Variant)> = config
-        .variants
+    let mut used: Vec<(String, SeriesSpec)> = config
+        .specs
         .iter()
         .enumerate()
         .map(|(i, v)| (format!("solvers.series.variants[{i}]"), *v))
@@ -96,11 +72,11 @@ pub(super) fn guard(
         used.push(("initial.from".into(), *series));
     }
     for (key, v) in used {
-        for (name, value) in v.denominators(gr) {
+        for (name, value) in crate::series::denominators(v, gr) {
             if value.abs() < config.min_denominator {
                 return Err(c.invalid(
                     &key,
-                    format!("\"{}\"", v.name()),
+                    format!("\"{}\"", v.variant),
                     format!(
                         "this series divides by {name} = {value:.3e}, within \
                          solvers.series.min_denominator = {:e} of zero: it does not exist here",

@@ -2,17 +2,15 @@
 //! Every rule produces an [`InputError::Invalid`] naming the file, the key path, the value and
 //! the rule, so a user can fix the file without reading code.
 
-use std::fmt::Display;
-
 use super::body::body;
 use super::checks;
-use super::raw::{RawFixedStep, RawInitial, RawRapier, RawScenario, RawSolvers};
+use super::raw::{InitialFrom, RawInitial, RawRapier, RawScenario, RawSolvers};
+use super::rules::Check;
 use super::series;
 use super::{Initial, Scenario};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
-use crate::solvers::engine::{EngineConfig, Precision, StringModel};
-use crate::solvers::{SolverSpec, TimeGrid, Tolerances};
+use crate::spec::{EngineConfig, Precision, SolverSpec, StringModel, TimeGrid, Tolerances};
 
 /// Gravity when the file gives none, m/s^2.
 pub const DEFAULT_G: f64 = 9.81;
@@ -25,68 +23,6 @@ pub const DEFAULT_REFERENCE: Tolerances = Tolerances {
 pub const MAX_SAMPLES: f64 = 1e7;
 /// At most this many fixed steps per solver.
 pub const MAX_STEPS: f64 = 1e9;
-/// How close to an integer sample/dt and duration/sample must be, relative.
-pub const MULTIPLE_TOL: f64 = 1e-9;
-
-pub(super) struct Check<'a> {
-    pub(super) file: &'a str,
-}
-
-impl Check<'_> {
-    pub(super) fn invalid(
-        &self,
-        key: &str,
-        value: impl Display,
-        rule: impl Into<String>,
-    ) -> InputError {
-        InputError::Invalid {
-            file: self.file.to_string(),
-            key: key.to_string(),
-            value: value.to_string(),
-            rule: rule.into(),
-        }
-    }
-
-    pub(super) fn finite(&self, key: &str, v: f64) -> Result<f64, InputError> {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.invalid(key, v, "must be a finite number"))
-        }
-    }
-
-    pub(super) fn positive(&self, key: &str, v: f64) -> Result<f64, InputError> {
-        if self.finite(key, v)? > 0.0 {
-            Ok(v)
-        } else {
-            Err(self.invalid(key, v, "must be > 0"))
-        }
-    }
-
-    pub(super) fn non_negative(&self, key: &str, v: f64) -> Result<f64, InputError> {
-        if self.finite(key, v)? >= 0.0 {
-            Ok(v)
-        } else {
-            Err(self.invalid(key, v, "must be >= 0"))
-        }
-    }
-
-    pub(super) fn point(&self, key: &str, p: [f64; 2]) -> Result<[f64; 2], InputError> {
-        for v in p {
-            if !v.is_finite() {
-                return Err(self.invalid(key, format!("[{}, {}]", p[0], p[1]), "must be finite"));
-            }
-        }
-        Ok(p)
-    }
-
-    /// `n` when `numerator / denominator` is a whole number n >= 1 to MULTIPLE_TOL.
-    pub(super) fn whole_ratio(&self, numerator: f64, denominator: f64) -> Option<f64> {
-        let r = numerator / denominator;
-        let n = r.round();
-        (n >= 1.0 && (r - n).abs() <= MULTIPLE_TOL * r).then_some(n)
-    }
-}
 
 pub(super) fn validate(
     raw: RawScenario,
@@ -138,12 +74,9 @@ pub(super) fn validate(
         n_intervals: n_intervals as usize,
     };
     let mut solvers = solvers(&c, raw.solvers, time)?;
-    solvers.extend(
-        series_config
-            .variants
-            .iter()
-            .map(|v| SolverSpec::Series(*v)),
-    );
+    solvers.extend(series_config.specs.iter().map(|s| SolverSpec::Series(*s)));
+    // Every solver runs and is reported in registry order, whatever order the file uses.
+    solvers.sort_by_key(|s| s.id());
 
     let params = Params {
         g,
@@ -200,42 +133,27 @@ fn initial(c: &Check, raw: Option<RawInitial>, order: u8) -> Result<Initial, Inp
         ("initial.theta_dot", raw.theta_dot),
         ("initial.phi_dot", raw.phi_dot),
     ];
-    match raw.from.as_deref().unwrap_or("state") {
-        "state" => {
-            let mut state = [0.0; 4];
-            for (slot, (key, v)) in state.iter_mut().zip(values) {
-                *slot = c.finite(key, v.unwrap_or(0.0))?;
-            }
-            Ok(Initial::State { state })
+    let from = raw.from.unwrap_or(InitialFrom::State);
+    if from == InitialFrom::State {
+        let mut state = [0.0; 4];
+        for (slot, (key, v)) in state.iter_mut().zip(values) {
+            *slot = c.finite(key, v.unwrap_or(0.0))?;
         }
-        from => {
-            let chosen = match from {
-                "periodic" => Initial::Periodic,
-                _ => match from
-                    .strip_prefix("series-")
-                    .and_then(|v| series::variant(v, order))
-                {
-                    Some(series) => Initial::Series { series },
-                    None => {
-                        return Err(c.invalid(
-                            "initial.from",
-                            format!("{from:?}"),
-                            "must be one of \"state\", \"periodic\", \"series-printed\", \
-                             \"series-corrected\", \"series-small-forcing\"",
-                        ));
-                    }
-                },
-            };
-            if let Some((key, Some(v))) = values.iter().find(|(_, v)| v.is_some()) {
-                return Err(c.invalid(
-                    key,
-                    v,
-                    format!("cannot be given with initial.from = {from:?}, which fixes the state"),
-                ));
-            }
-            Ok(chosen)
-        }
+        return Ok(Initial::State { state });
     }
+    if let Some((key, Some(v))) = values.iter().find(|(_, v)| v.is_some()) {
+        return Err(c.invalid(
+            key,
+            v,
+            format!("cannot be given with initial.from = \"{from}\", which fixes the state"),
+        ));
+    }
+    Ok(match from.series() {
+        Some(variant) => Initial::Series {
+            series: crate::spec::SeriesSpec { variant, order },
+        },
+        None => Initial::Periodic,
+    })
 }
 
 fn solvers(
@@ -243,13 +161,7 @@ fn solvers(
     raw: Option<RawSolvers>,
     time: TimeGrid,
 ) -> Result<Vec<SolverSpec>, InputError> {
-    let raw = raw.unwrap_or(RawSolvers {
-        reference: None,
-        rk4: None,
-        paper_ode: None,
-        rapier: None,
-        series: None,
-    });
+    let raw = raw.unwrap_or_default();
     let reference = match raw.reference {
         Some(t) => Tolerances {
             rtol: c.positive("solvers.reference.rtol", t.rtol)?,
@@ -258,8 +170,8 @@ fn solvers(
         None => DEFAULT_REFERENCE,
     };
     let mut specs = vec![SolverSpec::Reference(reference)];
-    let fixed = |key: &str, step: &RawFixedStep| -> Result<f64, InputError> {
-        let dt = c.positive(key, step.dt)?;
+    let fixed = |key: &str, dt: f64| -> Result<f64, InputError> {
+        let dt = c.positive(key, dt)?;
         let per_sample = c.whole_ratio(time.sample_s, dt).ok_or_else(|| {
             c.invalid(
                 key,
@@ -281,18 +193,14 @@ fn solvers(
         }
         Ok(dt)
     };
-    if let Some(s) = &raw.rk4 {
-        specs.push(SolverSpec::Rk4 {
-            dt_s: fixed("solvers.rk4.dt", s)?,
-        });
-    }
-    if let Some(s) = &raw.paper_ode {
-        specs.push(SolverSpec::PaperOde {
-            dt_s: fixed("solvers.paper-ode.dt", s)?,
+    for (id, step) in &raw.fixed {
+        specs.push(SolverSpec::FixedStep {
+            id: *id,
+            dt_s: fixed(&format!("solvers.{id}.dt"), step.dt)?,
         });
     }
     if let Some(e) = &raw.rapier {
-        let dt_s = fixed("solvers.rapier.dt", &RawFixedStep { dt: e.dt })?;
+        let dt_s = fixed("solvers.rapier.dt", e.dt)?;
         specs.extend(engine(c, e, dt_s)?);
     }
     Ok(specs)
@@ -301,6 +209,7 @@ fn solvers(
 /// Substeps above this are far past where the engine's error stops improving.
 pub const MAX_SUBSTEPS: i64 = 1000;
 
+/// Every (string model, precision) pair the `rapier` table asks for.
 fn engine(c: &Check, raw: &RawRapier, dt_s: f64) -> Result<Vec<SolverSpec>, InputError> {
     let substeps = raw.substeps.unwrap_or(4);
     if !(1..=MAX_SUBSTEPS).contains(&substeps) {
@@ -310,47 +219,27 @@ fn engine(c: &Check, raw: &RawRapier, dt_s: f64) -> Result<Vec<SolverSpec>, Inpu
             format!("must be a whole number from 1 to {MAX_SUBSTEPS}"),
         ));
     }
-    let precision = match raw.precision.as_deref().unwrap_or("f64") {
-        "f64" => Precision::F64,
-        "f32" => Precision::F32,
-        other => {
-            return Err(c.invalid(
-                "solvers.rapier.precision",
-                format!("{other:?}"),
-                "must be \"f64\" or \"f32\"",
-            ));
-        }
-    };
-    let names = raw
+    let strings = raw
         .strings
         .clone()
-        .unwrap_or_else(|| vec!["distance".into()]);
-    if names.is_empty() {
-        return Err(c.invalid(
-            "solvers.rapier.strings",
-            "[]",
-            "must name at least one formulation",
-        ));
-    }
-    let mut specs: Vec<SolverSpec> = Vec::new();
-    for (i, name) in names.iter().enumerate() {
-        let key = format!("solvers.rapier.strings[{i}]");
-        let Some(&(_, string)) = StringModel::ALL.iter().find(|(n, _)| n == name) else {
-            return Err(c.invalid(
-                &key,
-                format!("{name:?}"),
-                "must be one of \"distance\", \"rope\", \"multibody\"",
-            ));
-        };
-        if names[..i].contains(name) {
-            return Err(c.invalid(&key, format!("{name:?}"), "is listed twice"));
-        }
-        specs.push(SolverSpec::Engine(EngineConfig {
-            dt_s,
-            substeps: substeps as usize,
-            string,
-            precision,
-        }));
-    }
-    Ok(specs)
+        .unwrap_or_else(|| vec![StringModel::Distance]);
+    let precisions = raw
+        .precision
+        .as_ref()
+        .map_or_else(|| vec![Precision::F64], |p| p.0.clone());
+    c.distinct("solvers.rapier.strings", &strings)?;
+    c.distinct("solvers.rapier.precision", &precisions)?;
+    Ok(precisions
+        .iter()
+        .flat_map(|&precision| {
+            strings.iter().map(move |&string| {
+                SolverSpec::Engine(EngineConfig {
+                    dt_s,
+                    substeps: substeps as usize,
+                    string,
+                    precision,
+                })
+            })
+        })
+        .collect())
 }

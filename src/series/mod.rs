@@ -8,9 +8,9 @@
 //! - [`small_forcing`]: exact in eps, mu and omega_n, expanded in the forcing (delta, sigma) to
 //!   order 1, 2 or 3.
 //!
-//! Each variant lists the denominators it divides by ([`Variant::denominators`]), so that a
-//! scenario near a singular one is refused with the denominator named; `notes/series.md` has
-//! every formula.
+//! Each variant lists the denominators it divides by ([`denominators`]), so that a scenario
+//! near a singular one is refused with the denominator named; `docs/series.md` has every
+//! formula.
 
 pub mod corrected;
 pub mod printed;
@@ -19,62 +19,40 @@ pub mod small_forcing;
 use serde::Serialize;
 
 use crate::model::{Groups, Params, State};
+use crate::spec::{SeriesSpec, SeriesVariant};
 
-/// Which series.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(tag = "variant", rename_all = "kebab-case")]
-pub enum Variant {
-    Printed,
-    Corrected,
-    /// `order` 1 to 3 in the forcing amplitudes.
-    SmallForcing {
-        order: u8,
-    },
+/// The denominators `spec` divides by, named as a user should see them.
+pub fn denominators(spec: SeriesSpec, gr: &Groups) -> Vec<(&'static str, f64)> {
+    match spec.variant {
+        SeriesVariant::Printed | SeriesVariant::Corrected => {
+            let d = PaperDenominators::new(gr);
+            vec![
+                ("W1 = omega_n^2 - 1", d.w1),
+                ("W4 = omega_n^2 - 4", d.w4),
+                ("W9 = omega_n^2 - 9", d.w9),
+                ("O1 = Omega^2 - 1", d.o1),
+                ("O4 = Omega^2 - 4", d.o4),
+            ]
+        }
+        SeriesVariant::SmallForcing => {
+            const NAMES: [&str; 3] = [
+                "D1 = (omega_n^2 - 1)(Omega^2 - 1) - mu",
+                "D2 = (omega_n^2 - 4)(Omega^2 - 4) - 16 mu",
+                "D3 = (omega_n^2 - 9)(Omega^2 - 9) - 81 mu",
+            ];
+            (0..spec.order as usize)
+                .map(|n| (NAMES[n], gr.resonance[n]))
+                .collect()
+        }
+    }
 }
 
-impl Variant {
-    /// The name used in ids (`series-<name>`) and in `initial.from`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Variant::Printed => "printed",
-            Variant::Corrected => "corrected",
-            Variant::SmallForcing { .. } => "small-forcing",
-        }
-    }
-
-    /// The denominators this variant divides by, named as a user should see them.
-    pub fn denominators(&self, gr: &Groups) -> Vec<(&'static str, f64)> {
-        match self {
-            Variant::Printed | Variant::Corrected => {
-                let d = PaperDenominators::new(gr);
-                vec![
-                    ("W1 = omega_n^2 - 1", d.w1),
-                    ("W4 = omega_n^2 - 4", d.w4),
-                    ("W9 = omega_n^2 - 9", d.w9),
-                    ("O1 = Omega^2 - 1", d.o1),
-                    ("O4 = Omega^2 - 4", d.o4),
-                ]
-            }
-            Variant::SmallForcing { order } => {
-                const NAMES: [&str; 3] = [
-                    "D1 = (omega_n^2 - 1)(Omega^2 - 1) - mu",
-                    "D2 = (omega_n^2 - 4)(Omega^2 - 4) - 16 mu",
-                    "D3 = (omega_n^2 - 9)(Omega^2 - 9) - 81 mu",
-                ];
-                (0..*order as usize)
-                    .map(|n| (NAMES[n], gr.resonance[n]))
-                    .collect()
-            }
-        }
-    }
-
-    /// The periodic response this variant predicts.
-    pub fn harmonics(&self, p: &Params, gr: &Groups) -> Harmonics {
-        match *self {
-            Variant::Printed => printed::harmonics(p, gr),
-            Variant::Corrected => corrected::harmonics(p, gr),
-            Variant::SmallForcing { order } => small_forcing::harmonics(gr, order),
-        }
+/// The periodic response `spec` predicts.
+pub fn harmonics(spec: SeriesSpec, p: &Params, gr: &Groups) -> Harmonics {
+    match spec.variant {
+        SeriesVariant::Printed => printed::harmonics(p, gr),
+        SeriesVariant::Corrected => corrected::harmonics(p, gr),
+        SeriesVariant::SmallForcing => small_forcing::harmonics(gr, spec.order),
     }
 }
 

@@ -2,7 +2,7 @@
 //! at each sampled state, and the energy-work residual E(t) - E(0) - W(t); and the packing of
 //! an integrated (state + work) sequence into a [`Trajectory`].
 
-use super::{Column, Cost, Trajectory};
+use super::{Cost, Diagnostics, Trajectory};
 use crate::model::{Params, State, diagnostics};
 
 /// The integrators' augmented initial state: the state with zero work done.
@@ -14,18 +14,18 @@ pub(super) fn augmented(x0: State) -> [f64; 5] {
 pub(super) fn from_augmented(p: &Params, t: Vec<f64>, ys: &[[f64; 5]], cost: Cost) -> Trajectory {
     let states: Vec<State> = ys.iter().map(|y| [y[0], y[1], y[2], y[3]]).collect();
     let work: Vec<f64> = ys.iter().map(|y| y[4]).collect();
-    let columns = diagnostic_columns(p, &t, &states, &work);
+    let diagnostics = diagnostics_of(p, &t, &states, &work);
     Trajectory {
         t,
         states,
-        columns,
+        diagnostics,
         cost,
     }
 }
 
-/// Tension (N) and energy-work residual (J) columns for sampled states `states` at times `t`,
-/// given the anchor work `work` (J) accumulated along the same trajectory.
-pub fn diagnostic_columns(p: &Params, t: &[f64], states: &[State], work: &[f64]) -> Vec<Column> {
+/// Tension (N) and energy-work residual (J) for sampled states `states` at times `t`, given
+/// the anchor work `work` (J) accumulated along the same trajectory.
+pub fn diagnostics_of(p: &Params, t: &[f64], states: &[State], work: &[f64]) -> Diagnostics {
     let tension = t
         .iter()
         .zip(states)
@@ -38,16 +38,9 @@ pub fn diagnostic_columns(p: &Params, t: &[f64], states: &[State], work: &[f64])
         .zip(work)
         .map(|((&t, x), w)| diagnostics::energy(p, t, x) - e0 - w)
         .collect();
-    vec![
-        Column {
-            name: "tension",
-            unit: "N",
-            values: tension,
-        },
-        Column {
-            name: "energy_residual",
-            unit: "J",
-            values: residual,
-        },
-    ]
+    Diagnostics {
+        tension: Some(tension),
+        energy_residual: Some(residual),
+        ..Diagnostics::default()
+    }
 }

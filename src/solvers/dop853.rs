@@ -9,8 +9,8 @@ use std::cell::Cell;
 
 use differential_equations::prelude::*;
 
-use super::Tolerances;
 use super::system::OdeSystem;
+use crate::spec::Tolerances;
 
 /// States at the requested times plus what the integration cost.
 #[derive(Clone, Debug)]

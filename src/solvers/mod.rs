@@ -1,11 +1,11 @@
-//! The solver abstraction and the registry of solvers.
+//! The solver implementations and the one place a validated [`SolverSpec`] becomes a running
+//! [`Solver`] ([`build`]).
 //!
-//! A [`SolverSpec`] is the validated choice a scenario makes (one arm per solver); [`build`]
-//! matches it to a [`Solver`] in exactly one place. Each solver lives in its own module and
-//! returns a [`Trajectory`] on the scenario's common sample grid, in the paper's convention
-//! (theta, phi from the downward vertical, rad and rad/s). Solvers do no I/O and never re-check
-//! their input. A new solver (the physics engine, the analytic series) is one module plus one
-//! arm here.
+//! Each solver lives in its own module and returns a [`Trajectory`] on the scenario's common
+//! sample grid, in the paper's convention (theta, phi from the downward vertical, rad and
+//! rad/s), with typed [`Diagnostics`] beside the states. Solvers do no I/O and never re-check
+//! their input. A new solver is one module here, one [`SolverId`](crate::spec::SolverId) in the
+//! registry and one arm in [`build`].
 
 mod diagnostics;
 pub mod dop853;
@@ -22,98 +22,21 @@ use serde::Serialize;
 
 use crate::error::SolveError;
 use crate::model::{Groups, Params, State};
-use crate::scenario::Body;
+use crate::spec::{Body, SolverId, SolverSpec, TimeGrid};
 
-pub use diagnostics::diagnostic_columns;
-
-/// Tolerances of an adaptive integrator (relative and absolute, per state component).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Tolerances {
-    pub rtol: f64,
-    pub atol: f64,
-}
-
-/// The validated configuration of one solver, as chosen by a scenario's `[solvers]` table.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(tag = "solver", rename_all = "kebab-case")]
-pub enum SolverSpec {
-    /// DOP853 on the exact equations: the yardstick every other solver is compared with.
-    Reference(Tolerances),
-    /// Classical RK4 on the exact equations, fixed step `dt_s` (s).
-    Rk4 { dt_s: f64 },
-    /// Classical RK4 on the paper's eqs. (13)-(14) as printed, fixed step `dt_s` (s).
-    PaperOde { dt_s: f64 },
-    /// The rapier2d physics engine with one string formulation.
-    Engine(engine::EngineConfig),
-    /// One variant of the analytic series, evaluated in closed form.
-    Series(crate::series::Variant),
-}
-
-impl SolverSpec {
-    /// The solver's id, as used on the command line and in output file names.
-    pub fn id(&self) -> &'static str {
-        match self {
-            SolverSpec::Reference(_) => "reference",
-            SolverSpec::Rk4 { .. } => "rk4",
-            SolverSpec::PaperOde { .. } => "paper-ode",
-            SolverSpec::Engine(c) => match c.string {
-                engine::StringModel::Distance => "rapier-distance",
-                engine::StringModel::Rope => "rapier-rope",
-                engine::StringModel::Multibody => "rapier-multibody",
-            },
-            SolverSpec::Series(v) => match v {
-                crate::series::Variant::Printed => "series-printed",
-                crate::series::Variant::Corrected => "series-corrected",
-                crate::series::Variant::SmallForcing { .. } => "series-small-forcing",
-            },
-        }
-    }
-}
-
-/// Every solver id this build knows, for messages and `--solvers` checking.
-pub const KNOWN_IDS: &[&str] = &[
-    "reference",
-    "rk4",
-    "paper-ode",
-    "rapier-distance",
-    "rapier-rope",
-    "rapier-multibody",
-    "series-printed",
-    "series-corrected",
-    "series-small-forcing",
-];
+pub use diagnostics::diagnostics_of;
 
 /// The one place a spec becomes a solver.
 pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
     match *spec {
         SolverSpec::Reference(tol) => Box::new(reference::Reference { tol }),
-        SolverSpec::Rk4 { dt_s } => Box::new(rk4::Rk4 { dt_s }),
-        SolverSpec::PaperOde { dt_s } => Box::new(paper_ode::PaperOde { dt_s }),
+        SolverSpec::FixedStep { id, dt_s } => match id {
+            SolverId::Rk4 => Box::new(rk4::Rk4 { dt_s }),
+            SolverId::PaperOde => Box::new(paper_ode::PaperOde { dt_s }),
+            other => unreachable!("{other} is not a fixed-step solver (validation checks kinds)"),
+        },
         SolverSpec::Engine(config) => Box::new(engine::Engine { config }),
-        SolverSpec::Series(variant) => Box::new(series::Series { variant }),
-    }
-}
-
-/// The common output grid: samples at t_k = k `sample_s`, k = 0..=`n_intervals`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct TimeGrid {
-    /// Time between samples, s.
-    pub sample_s: f64,
-    /// Number of sample intervals; there are `n_intervals + 1` samples.
-    pub n_intervals: usize,
-}
-
-impl TimeGrid {
-    /// The sample times, s. Computed as k * sample so that no rounding error accumulates.
-    pub fn times(&self) -> Vec<f64> {
-        (0..=self.n_intervals)
-            .map(|k| k as f64 * self.sample_s)
-            .collect()
-    }
-
-    /// The final time, s.
-    pub fn duration_s(&self) -> f64 {
-        self.n_intervals as f64 * self.sample_s
+        SolverSpec::Series(spec) => Box::new(series::Series { spec }),
     }
 }
 
@@ -128,14 +51,6 @@ pub struct Problem<'a> {
     pub grid: TimeGrid,
 }
 
-/// One named per-sample diagnostic of a trajectory, with its unit.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Column {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub values: Vec<f64>,
-}
-
 /// What a solver spent. `wall_s` is filled by [`run`], not by the solver.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Cost {
@@ -147,6 +62,43 @@ pub struct Cost {
     pub rhs_evals: Option<u64>,
 }
 
+/// Per-sample diagnostics a solver provides beside its states (absent: `None`), each on the
+/// trajectory's sample grid.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Diagnostics {
+    /// The exact model's string tension at each sampled state, N (negative: a real string
+    /// would be slack).
+    pub tension: Option<Vec<f64>>,
+    /// E(t) - E(0) - W(t), J, with W the work the anchor has done along this trajectory.
+    pub energy_residual: Option<Vec<f64>>,
+    /// The engine's string-length error |O1 O2| - l, m.
+    pub drift: Option<Vec<f64>>,
+    /// Whether the engine's rope carried no force in the step that ended at the sample.
+    pub slack: Option<Vec<bool>>,
+}
+
+impl Diagnostics {
+    /// The present diagnostics as (CSV column name, unit, values), in a fixed order; `slack`
+    /// is written as 0/1.
+    pub fn columns(&self) -> Vec<(&'static str, &'static str, Vec<f64>)> {
+        let mut out = Vec::new();
+        let mut push = |name, unit, v: &Option<Vec<f64>>| {
+            if let Some(v) = v {
+                out.push((name, unit, v.clone()));
+            }
+        };
+        push("tension", "N", &self.tension);
+        push("energy_residual", "J", &self.energy_residual);
+        push("drift", "m", &self.drift);
+        let slack = self
+            .slack
+            .as_ref()
+            .map(|s| s.iter().map(|&b| f64::from(u8::from(b))).collect());
+        push("slack", "1", &slack);
+        out
+    }
+}
+
 /// A solver's result on the common grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
@@ -154,8 +106,8 @@ pub struct Trajectory {
     pub t: Vec<f64>,
     /// States at the sample times.
     pub states: Vec<State>,
-    /// Extra per-sample diagnostics, written after the state in the CSV.
-    pub columns: Vec<Column>,
+    /// Per-sample diagnostics beside the states.
+    pub diagnostics: Diagnostics,
     pub cost: Cost,
 }
 

@@ -3,8 +3,9 @@
 
 use super::diagnostics::{augmented, from_augmented};
 use super::system::ExactSystem;
-use super::{Cost, Problem, Solver, Tolerances, Trajectory, dop853};
+use super::{Cost, Problem, Solver, Trajectory, dop853};
 use crate::error::SolveError;
+use crate::spec::Tolerances;
 
 /// A sample interval that needs more steps than this is a runaway solution (a smooth valid
 /// scenario takes a few steps per sample even at rtol 1e-14).

@@ -4,8 +4,9 @@
 
 use super::diagnostics::{augmented, from_augmented};
 use super::system::{ExactSystem, OdeSystem};
-use super::{Cost, Problem, Solver, TimeGrid, Trajectory};
+use super::{Cost, Problem, Solver, Trajectory};
 use crate::error::SolveError;
+use crate::spec::TimeGrid;
 
 /// RK4 on the exact equations with fixed step `dt_s` (s); `dt_s` divides the sample interval.
 pub struct Rk4 {

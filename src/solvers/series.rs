@@ -4,24 +4,24 @@
 //! response only, so it is compared fairly with numerical solvers that start on the exact
 //! periodic orbit or on the series' own state.
 
-use super::{Cost, Problem, Solver, Trajectory};
+use super::{Cost, Diagnostics, Problem, Solver, Trajectory};
 use crate::error::SolveError;
-use crate::series::Variant;
+use crate::spec::SeriesSpec;
 
 pub struct Series {
-    pub variant: Variant,
+    pub spec: SeriesSpec,
 }
 
 impl Solver for Series {
     fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
         let p = problem.params;
-        let harmonics = self.variant.harmonics(p, problem.groups);
+        let harmonics = crate::series::harmonics(self.spec, p, problem.groups);
         let t = problem.grid.times();
         let states = t.iter().map(|&t| harmonics.state(p.omega, t)).collect();
         Ok(Trajectory {
             t,
             states,
-            columns: Vec::new(),
+            diagnostics: Diagnostics::default(),
             cost: Cost {
                 wall_s: 0.0,
                 steps: 0,

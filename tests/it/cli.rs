@@ -7,7 +7,7 @@ use std::path::Path;
 use assert_cmd::Command;
 use serde_json::Value;
 
-use solidpend::run;
+use solidpend::analysis;
 
 use crate::helpers::shipped;
 
@@ -63,9 +63,9 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
     }
 
     // The same scenario through the library gives the same numbers bit for bit.
-    let prepared = run::prepare(shipped("plate-shape"), None).unwrap();
-    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
-    let rk4 = &outcome.runs[1].trajectory;
+    let prepared = analysis::prepare(shipped("plate-shape"), None).unwrap();
+    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let rk4 = &outcome.compared[0].run.trajectory;
     for (row, x) in rows.iter().zip(&rk4.states) {
         assert_eq!(&row[1..5], x.as_slice());
     }
@@ -88,7 +88,16 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
             .unwrap(),
         max_dtheta
     );
-    assert!(solvers[1]["cost"]["steps"].as_u64().unwrap() == 30_000);
+    assert_eq!(solvers[1]["steps"].as_u64(), Some(30_000));
+    // Wall times are not a function of the inputs: they live in timing.json, not here.
+    assert!(
+        !String::from_utf8(std::fs::read(folder.join("summary.json")).unwrap())
+            .unwrap()
+            .contains("wall")
+    );
+    let timing: Value =
+        serde_json::from_slice(&std::fs::read(folder.join("timing.json")).unwrap()).unwrap();
+    assert!(timing["solvers"][1]["wall_s"].as_f64().unwrap() > 0.0);
     assert_eq!(summary["scenario"]["body"]["given"], "shape");
     // eps = h/l = 0.5/0.5 with h from parry's centre of mass: 1 up to rounding.
     assert!((summary["groups"]["eps"].as_f64().unwrap() - 1.0).abs() < 1e-12);
@@ -109,8 +118,11 @@ fn the_embedded_default_runs_from_any_directory() {
         .assert()
         .success();
     let out: Value = serde_json::from_slice(&assert.get_output().stdout).unwrap();
-    assert_eq!(out[0]["name"], "paper-h200");
-    assert_eq!(out[0]["periodic_orbit"]["stability"], "stable");
+    // stdout is the summary.json of each scenario, plus where it went and its timing.
+    assert_eq!(out[0]["scenario"]["name"], "paper-h200");
+    assert_eq!(out[0]["initial"]["periodic_orbit"]["stability"], "stable");
+    assert!(out[0]["out"].as_str().unwrap().ends_with("paper-h200"));
+    assert!(out[0]["timing"]["solvers"][0]["wall_s"].as_f64().unwrap() > 0.0);
     for solver in ["reference", "rk4", "paper-ode"] {
         assert!(
             dir.path()

@@ -7,7 +7,8 @@
 use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 
 use solidpend::solvers::system::OdeSystem;
-use solidpend::solvers::{TimeGrid, Tolerances, dop853, rk4};
+use solidpend::solvers::{dop853, rk4};
+use solidpend::spec::{TimeGrid, Tolerances};
 
 struct Forced {
     w0: f64,

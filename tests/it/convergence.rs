@@ -1,9 +1,10 @@
 //! RK4 on the exact equations against the reference: its observed order of convergence on a
 //! forced, non-resonant case, and its energy drift with a fixed anchor.
 
+use solidpend::analysis;
 use solidpend::model::diagnostics;
-use solidpend::run;
-use solidpend::solvers::{self, Problem, SolverSpec, TimeGrid, Tolerances};
+use solidpend::solvers::{self, Problem};
+use solidpend::spec::{SolverId, SolverSpec, TimeGrid, Tolerances};
 
 use crate::helpers::shipped;
 
@@ -26,7 +27,14 @@ fn rk4_theta_error(dt: f64) -> f64 {
         atol: 1e-15,
     });
     let r = solvers::run(&reference, &problem).unwrap();
-    let k = solvers::run(&SolverSpec::Rk4 { dt_s: dt }, &problem).unwrap();
+    let k = solvers::run(
+        &SolverSpec::FixedStep {
+            id: SolverId::Rk4,
+            dt_s: dt,
+        },
+        &problem,
+    )
+    .unwrap();
     r.states
         .iter()
         .zip(&k.states)
@@ -55,12 +63,18 @@ fn rk4_observed_order_is_four_on_the_pendulum() {
 
 #[test]
 fn rk4_conserves_energy_with_a_fixed_anchor() {
-    let prepared = run::prepare(shipped("fixed-anchor"), Some(&["rk4".into()])).unwrap();
+    let prepared = analysis::prepare(shipped("fixed-anchor"), Some(&[SolverId::Rk4])).unwrap();
     let p = prepared.scenario.params;
     assert_eq!((p.a, p.b), (0.0, 0.0));
-    assert!(matches!(prepared.specs[1], SolverSpec::Rk4 { dt_s } if dt_s == 1e-3));
-    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
-    let rk4 = &outcome.runs[1].trajectory;
+    assert_eq!(
+        prepared.specs[1],
+        SolverSpec::FixedStep {
+            id: SolverId::Rk4,
+            dt_s: 1e-3
+        }
+    );
+    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let rk4 = &outcome.compared[0].run.trajectory;
     assert_eq!(rk4.t.last().copied(), Some(60.0));
     let e0 = diagnostics::energy(&p, 0.0, &rk4.states[0]);
     let drift = rk4

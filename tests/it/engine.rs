@@ -3,12 +3,14 @@
 //! multibody's exact length, energy with a fixed anchor, the rope going slack when the exact
 //! model's tension turns negative, and rapier's own mass properties for a shape.
 
-use solidpend::compare;
+use solidpend::analysis;
+use solidpend::analysis::metrics;
 use solidpend::model::diagnostics;
-use solidpend::run;
 use solidpend::scenario::Scenario;
-use solidpend::solvers::engine::{EngineConfig, Precision, StringModel};
-use solidpend::solvers::{self, Problem, SolverSpec, TimeGrid, Tolerances, Trajectory};
+use solidpend::solvers::{self, Problem, Trajectory};
+use solidpend::spec::{
+    EngineConfig, Precision, SolverId, SolverSpec, StringModel, TimeGrid, Tolerances,
+};
 
 use crate::helpers::shipped;
 
@@ -29,7 +31,9 @@ fn engine(dt_s: f64, string: StringModel, precision: Precision) -> SolverSpec {
 /// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
 /// `sample` s (a whole multiple of every dt used), reference first.
 fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) -> Vec<Trajectory> {
-    let initial = run::prepare(scenario.clone(), Some(&[])).unwrap().initial;
+    let initial = analysis::prepare(scenario.clone(), Some(&[]))
+        .unwrap()
+        .initial;
     let problem = Problem {
         params: &scenario.params,
         groups: &scenario.groups,
@@ -48,12 +52,21 @@ fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) ->
 
 /// max over samples of the larger of |theta| and |phi| errors.
 fn angle_error(reference: &Trajectory, other: &Trajectory) -> f64 {
-    compare::angle_error(&compare::against(reference, other))
+    metrics::against(
+        &reference.states,
+        &other.states,
+        &metrics::amplitudes(&reference.states),
+    )
+    .angle_error()
 }
 
-fn max_abs_column(t: &Trajectory, name: &str) -> f64 {
-    let c = t.columns.iter().find(|c| c.name == name).unwrap();
-    c.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+fn max_abs_drift(t: &Trajectory) -> f64 {
+    let drift = t
+        .diagnostics
+        .drift
+        .as_ref()
+        .expect("the engine reports its drift");
+    drift.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
 const STRINGS: [StringModel; 3] = [
@@ -122,10 +135,7 @@ fn distance_drift_is_second_order_and_multibody_drift_is_zero() {
         0.04,
         &dts.map(|dt| engine(dt, StringModel::Distance, Precision::F64)),
     );
-    let drift: Vec<f64> = distance
-        .iter()
-        .map(|t| max_abs_column(t, "drift"))
-        .collect();
+    let drift: Vec<f64> = distance.iter().map(max_abs_drift).collect();
     eprintln!(
         "distance drift {}, orders {:.3?}",
         sci(&drift),
@@ -142,7 +152,7 @@ fn distance_drift_is_second_order_and_multibody_drift_is_zero() {
         &[engine(1e-3, StringModel::Multibody, Precision::F64)],
     );
     // Reduced coordinates hold the length by construction; what is left is rounding of l.
-    assert!(max_abs_column(&multibody[0], "drift") < 1e-14);
+    assert!(max_abs_drift(&multibody[0]) < 1e-14);
 }
 
 #[test]
@@ -217,10 +227,10 @@ fn energy_with_a_fixed_anchor_has_the_engines_first_order_error() {
     }
 }
 
-/// The first sample time at which a 0/1 column is 1.
-fn first_flag(t: &Trajectory, name: &str) -> Option<f64> {
-    let c = t.columns.iter().find(|c| c.name == name)?;
-    c.values.iter().position(|&v| v > 0.0).map(|k| t.t[k])
+/// The first sample time at which the rope carried no force.
+fn first_slack(t: &Trajectory) -> Option<f64> {
+    let slack = t.diagnostics.slack.as_ref()?;
+    slack.iter().position(|&s| s).map(|k| t.t[k])
 }
 
 #[test]
@@ -228,24 +238,16 @@ fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
     // slack-string.toml: b w^2 = 16.9 m/s^2 > g, so near the top of the anchor's path the
     // exact model's tension goes negative; rapier's rope (1 substep, see the scenario) must
     // slacken at the same time, while distance and rope agree as long as the string is taut.
-    let prepared = run::prepare(shipped("slack-string"), None).unwrap();
-    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
-    let by_id = |id: &str| {
-        &outcome
-            .runs
-            .iter()
-            .find(|r| r.spec.id() == id)
-            .unwrap()
-            .trajectory
-    };
-    let (reference, distance, rope) = (
-        by_id("reference"),
-        by_id("rapier-distance"),
-        by_id("rapier-rope"),
-    );
-    let t_model =
-        solidpend::warnings::first_slack_time(reference).expect("the model predicts slack");
-    let t_rope = first_flag(rope, "slack").expect("the rope slackens");
+    let prepared = analysis::prepare(shipped("slack-string"), None).unwrap();
+    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let by_id = |id| &outcome.find(id).unwrap().run.trajectory;
+    let (distance, rope) = (by_id(SolverId::RapierDistance), by_id(SolverId::RapierRope));
+    let t_model = outcome
+        .reference
+        .diagnostics
+        .first_slack_s
+        .expect("the model predicts slack");
+    let t_rope = first_slack(rope).expect("the rope slackens");
     let dt = 1e-3;
     eprintln!("model tension < 0 first at {t_model} s, rope slack first at {t_rope} s");
     // Measured: 0.172 s and 0.173 s, one engine step apart.
@@ -294,7 +296,7 @@ fn a_shape_body_moves_like_its_mass_properties() {
     .unwrap();
     for shape in [shipped("plate-shape"), triangle] {
         let mut direct = shape.clone();
-        direct.body = solidpend::scenario::Body::MassProperties;
+        direct.body = solidpend::spec::Body::MassProperties;
         let spec = [engine(1e-3, StringModel::Distance, Precision::F64)];
         let a = &runs(&shape, 10.0, 0.05, &spec)[0];
         let b = &runs(&direct, 10.0, 0.05, &spec)[0];

@@ -6,9 +6,9 @@
 use approx::assert_relative_eq;
 use nalgebra::Matrix2;
 
+use solidpend::analysis;
 use solidpend::model::groups::resonance_distance;
 use solidpend::model::{Groups, Params, diagnostics, equations, paper_ode};
-use solidpend::run;
 use solidpend::scenario::Scenario;
 
 use crate::helpers::{moderate, sample_states, shipped};
@@ -74,17 +74,13 @@ fn tension_is_m_g_at_rest() {
 fn energy_minus_work_stays_constant_with_a_moving_anchor() {
     // The reference integrates W' = -T u . v_O1 beside the state; E(t) - E(0) - W(t) is zero only
     // if the tension, power and energy formulas are consistent with the equations of motion.
-    let prepared = run::prepare(shipped("moderate"), Some(&["reference".into()])).unwrap();
-    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
-    let reference = &outcome.runs[0].trajectory;
-    let residual = reference
-        .columns
-        .iter()
-        .find(|c| c.name == "energy_residual")
-        .unwrap();
+    let prepared = analysis::prepare(shipped("moderate"), Some(&[])).unwrap();
+    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let reference = &outcome.reference.trajectory;
+    let residual = reference.diagnostics.energy_residual.as_ref().unwrap();
     let p = moderate();
     let energy_scale = p.m * p.g * (p.l + p.h);
-    let worst = residual.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let worst = residual.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     // Also show the anchor really does work, so the balance is not trivially zero.
     let work_done = (0..reference.t.len())
         .map(|k| diagnostics::energy(&p, reference.t[k], &reference.states[k]))

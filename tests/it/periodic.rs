@@ -4,8 +4,9 @@
 
 use solidpend::model::{Groups, Params};
 use solidpend::periodic::{self, Stability};
+use solidpend::solvers::rk4;
 use solidpend::solvers::system::ExactSystem;
-use solidpend::solvers::{TimeGrid, rk4};
+use solidpend::spec::TimeGrid;
 
 use crate::helpers::shipped;
 

@@ -9,7 +9,9 @@ use assert_cmd::Command;
 use quick_xml::events::Event;
 use quick_xml::reader::Reader;
 
-use solidpend::{report, run};
+use solidpend::analysis;
+use solidpend::render::tables;
+use solidpend::spec::SolverId;
 
 use crate::helpers::shipped;
 
@@ -85,10 +87,18 @@ fn check_report(folder: &Path, solvers: &[&str]) {
     }
     let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
     xml_texts(html.trim_start_matches("<!DOCTYPE html>"));
-    for external in ["src=", "href=", "@import", "url(", "<link"] {
+    for external in ["href=", "@import", "url(", "<link", "<svg"] {
         assert!(
             !html.contains(external),
-            "report.html references something external: {external}"
+            "report.html references something external or inlines a figure: {external}"
+        );
+    }
+    // The only references are the figures beside it, each stored once.
+    for src in html.split("src=\"").skip(1) {
+        let file = &src[..src.find('"').unwrap()];
+        assert!(
+            !file.contains('/') && file.ends_with(".svg") && folder.join(file).is_file(),
+            "report.html references {file}, which is not a figure beside it"
         );
     }
     for id in solvers {
@@ -118,7 +128,12 @@ fn a_report_with_every_solver() {
     let dir = tempfile::tempdir().unwrap();
     let folder = run_into(dir.path(), "paper-h200", &[]);
     // paper-h200 runs every solver this build knows.
-    check_report(&folder, solidpend::solvers::KNOWN_IDS);
+    // paper-h200 runs every solver this build knows in f64.
+    let ids: Vec<&str> = SolverId::all()
+        .filter(|id| !id.as_str().ends_with("-f32"))
+        .map(SolverId::as_str)
+        .collect();
+    check_report(&folder, &ids);
     let md = std::fs::read_to_string(folder.join("report.md")).unwrap();
     assert!(
         md.contains("- series-printed disagrees with the exact equations"),
@@ -130,11 +145,15 @@ fn a_report_with_every_solver() {
 
 #[test]
 fn markdown_tables_are_stable() {
-    let prepared = run::prepare(shipped("fixed-anchor"), Some(&["rk4".into()])).unwrap();
-    let outcome = run::execute(prepared, &mut |_| {}).unwrap();
-    insta::assert_snapshot!("fixed_anchor_inputs", report::inputs_table(&outcome));
-    insta::assert_snapshot!("fixed_anchor_errors", report::error_table(&outcome));
-    insta::assert_snapshot!("fixed_anchor_checks", report::check_table(&outcome));
+    let prepared = analysis::prepare(shipped("fixed-anchor"), Some(&[SolverId::Rk4])).unwrap();
+    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let checks: Vec<_> = outcome.checks.iter().map(|r| ("fixed-anchor", r)).collect();
+    insta::assert_snapshot!("fixed_anchor_inputs", tables::inputs(&outcome).markdown());
+    insta::assert_snapshot!("fixed_anchor_errors", tables::errors(&outcome).markdown());
+    insta::assert_snapshot!(
+        "fixed_anchor_checks",
+        tables::checks(&checks, false).markdown()
+    );
 }
 
 fn check_text(text: &str, extra: &[&str]) -> (i32, String, PathBuf, tempfile::TempDir) {
@@ -266,10 +285,10 @@ fn the_committed_reports_reproduce() {
             Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("reports/{name}/summary.json"));
         let committed: serde_json::Value =
             serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-        let prepared = run::prepare(shipped(name), None).unwrap();
-        let outcome = run::execute(prepared, &mut |_| {}).unwrap();
+        let prepared = analysis::prepare(shipped(name), None).unwrap();
+        let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
         let fresh: serde_json::Value =
-            serde_json::from_slice(&solidpend::output::summary::render(&outcome)).unwrap();
+            serde_json::from_slice(&solidpend::render::summary::render(&outcome)).unwrap();
         for (a, b) in committed["solvers"]
             .as_array()
             .unwrap()

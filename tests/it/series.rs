@@ -4,9 +4,10 @@
 
 use solidpend::model::{Groups, Params};
 use solidpend::periodic;
-use solidpend::scenario::Body;
-use solidpend::series::Variant;
-use solidpend::solvers::{self, Problem, SolverSpec, TimeGrid, Tolerances};
+use solidpend::series::Harmonics;
+use solidpend::solvers::{self, Problem};
+use solidpend::spec::{Body, SeriesSpec, SeriesVariant};
+use solidpend::spec::{SolverSpec, TimeGrid, Tolerances};
 
 /// The exact periodic orbit sampled at `n` points over one period: (times, states).
 fn exact_orbit(p: &Params, n: usize) -> (Vec<f64>, Vec<[f64; 4]>) {
@@ -30,10 +31,29 @@ fn exact_orbit(p: &Params, n: usize) -> (Vec<f64>, Vec<[f64; 4]>) {
     (r.t, r.states)
 }
 
-/// max |series - exact| over theta and phi along one period.
-fn series_error(p: &Params, variant: Variant) -> f64 {
+/// The harmonics of `variant` (small-forcing at `order`).
+fn harmonics(variant: SeriesVariant, order: u8, p: &Params, gr: &Groups) -> Harmonics {
+    solidpend::series::harmonics(SeriesSpec { variant, order }, p, gr)
+}
+
+/// max |series - exact| for small-forcing at `order`.
+fn series_error_at(p: &Params, order: u8) -> f64 {
     let gr = Groups::new(p);
-    let h = variant.harmonics(p, &gr);
+    let h = harmonics(SeriesVariant::SmallForcing, order, p, &gr);
+    let (t, x) = exact_orbit(p, 64);
+    t.iter()
+        .zip(&x)
+        .map(|(&t, x)| {
+            let s = h.state(p.omega, t);
+            (s[0] - x[0]).abs().max((s[1] - x[1]).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// max |series - exact| over theta and phi along one period.
+fn series_error(p: &Params, variant: SeriesVariant) -> f64 {
+    let gr = Groups::new(p);
+    let h = harmonics(variant, 3, p, &gr);
     let (t, x) = exact_orbit(p, 64);
     t.iter()
         .zip(&x)
@@ -70,9 +90,9 @@ impl<F: Fn(f64, &[f64; 4]) -> [f64; 2]> OdeSystem<4> for Accel<F> {
 }
 
 /// max |series - ODE| over theta and phi for one period, the ODE started on the series' state.
-fn against_ode(p: &Params, variant: Variant, f: impl Fn(f64, &[f64; 4]) -> [f64; 2]) -> f64 {
+fn against_ode(p: &Params, variant: SeriesVariant, f: impl Fn(f64, &[f64; 4]) -> [f64; 2]) -> f64 {
     let gr = Groups::new(p);
-    let h = variant.harmonics(p, &gr);
+    let h = harmonics(variant, 3, p, &gr);
     let t: Vec<f64> = (1..=64).map(|k| k as f64 * p.period() / 64.0).collect();
     let tol = Tolerances {
         rtol: 1e-12,
@@ -212,7 +232,7 @@ fn small_forcing_error_falls_by_4_8_16_when_the_forcing_halves() {
                     let mut p = paper(h);
                     p.a *= lam;
                     p.b *= lam;
-                    series_error(&p, Variant::SmallForcing { order })
+                    series_error_at(&p, order)
                 })
                 .collect();
             for w in errors.windows(2) {
@@ -253,7 +273,7 @@ fn printed_series_agrees_with_the_paper_ode_at_slope_minus_one() {
         .map(|&h| {
             let p = paper(h);
             let gr = Groups::new(&p);
-            against_ode(&p, Variant::Printed, |t, x| {
+            against_ode(&p, SeriesVariant::Printed, |t, x| {
                 paper_ode::accelerations(&p, &gr, t, x)
             })
         })
@@ -264,7 +284,7 @@ fn printed_series_agrees_with_the_paper_ode_at_slope_minus_one() {
     // ... while the same printed series is O(1) off the physics (series.md: Phi too small by
     // about eps^2): its error against the exact orbit exceeds the whole response.
     let p = paper(200.0);
-    assert!(series_error(&p, Variant::Printed) > 1e-2);
+    assert!(series_error(&p, SeriesVariant::Printed) > 1e-2);
 }
 
 #[test]
@@ -308,7 +328,7 @@ fn corrected_series_solves_the_consistent_pair_faster_than_eps_cubed() {
     // rods (mu = 0.75): measured 1.0e-3 rad off the exact orbit at h = 200 (20% of the
     // response), where small-forcing order 3 is within 2e-8.
     let p = paper(200.0);
-    let corrected = series_error(&p, Variant::Corrected);
+    let corrected = series_error(&p, SeriesVariant::Corrected);
     assert!(corrected > 1e-4 && corrected < 5e-3, "{corrected}");
 }
 
@@ -317,7 +337,7 @@ fn printed_variant_reproduces_the_printed_formulas() {
     // Numbers worked out by hand-written Python from series.md's printed (23)/(22) at the spot
     // value (e = l/h, times h/l), independently of this implementation.
     let p = spot();
-    let hm = Variant::Printed.harmonics(&p, &Groups::new(&p));
+    let hm = harmonics(SeriesVariant::Printed, 3, &p, &Groups::new(&p));
     let expected = [
         (hm.theta[0][0], 0.00634920634680674),
         (hm.theta[0][1], 1.0498026371042246e-17),
@@ -335,7 +355,7 @@ fn printed_variant_reproduces_the_printed_formulas() {
         (0.0, 0.0, [0.0, 0.0])
     );
     // The corrected variant likewise (sin terms only: a reversible system's periodic orbit).
-    let hm = Variant::Corrected.harmonics(&p, &Groups::new(&p));
+    let hm = harmonics(SeriesVariant::Corrected, 3, &p, &Groups::new(&p));
     let expected = [
         (hm.theta[0][0], 0.0025098814502238654),
         (hm.theta[1][0], -1.0582010582010582e-05),
@@ -355,11 +375,11 @@ fn harmonics_derivatives_are_analytic_derivatives() {
     // ~1e-12 of the rate).
     let p = spot();
     for v in [
-        Variant::Printed,
-        Variant::Corrected,
-        Variant::SmallForcing { order: 3 },
+        SeriesVariant::Printed,
+        SeriesVariant::Corrected,
+        SeriesVariant::SmallForcing,
     ] {
-        let hm = v.harmonics(&p, &Groups::new(&p));
+        let hm = harmonics(v, 3, &p, &Groups::new(&p));
         for t in [0.0, 0.7, 2.3] {
             let k = 1e-6;
             let (a, b, x) = (

@@ -509,7 +509,7 @@ fn check_bounds_are_checked() {
     check(
         &with("rk4 = { theta = \"small\" }"),
         "check.rk4.theta",
-        "must be a number",
+        "expected a number",
     );
     check(
         &with("rk4 = { theta = { max = 1e-3, metric = \"worst\" } }"),
@@ -519,7 +519,7 @@ fn check_bounds_are_checked() {
     check(
         &with("rk4 = { theta = { maximum = 1e-3 } }"),
         "check.rk4.theta.maximum",
-        "max, min or metric",
+        "expected one of `max`, `min`, `metric`",
     );
     check(
         &with("rk4 = { theta = { metric = \"rms\" } }"),
@@ -534,7 +534,7 @@ fn check_bounds_are_checked() {
     check(
         &with("rk4 = { omega = 1e-3 }"),
         "check.rk4.omega",
-        "theta, phi, theta_dot, phi_dot",
+        "`theta`, `phi`, `theta_dot`, `phi_dot`",
     );
     check(
         &with("rapier-rope = { theta = 1e-3 }"),

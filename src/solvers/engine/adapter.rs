@@ -15,9 +15,8 @@ use super::rapier::prelude::*;
 
 use crate::error::SolveError;
 use crate::model::{Params, State};
-use crate::scenario::{Body, ShapeKind};
-use crate::solvers::engine::{EngineConfig, StringModel};
-use crate::solvers::{Column, Cost, Problem, Trajectory};
+use crate::solvers::{Cost, Diagnostics, Problem, Trajectory};
+use crate::spec::{Body, EngineConfig, ShapeKind, SolverSpec, StringModel};
 
 /// The distance formulation's motor stiffness: notes/rapier.md measured 1e6 drifting 1.7e-5 m
 /// and >= 1e9 holding the length; 1e12 is far into the rigid range.
@@ -304,7 +303,7 @@ pub fn simulate(problem: &Problem, config: &EngineConfig) -> Result<Trajectory, 
     let (x, d) = read(&rig, p, 0.0, problem.initial[1]);
     states.push(x);
     drift.push(d);
-    slack.push(0.0);
+    slack.push(false);
     let mut k: u64 = 0;
     let t = grid.times();
     for i in 1..n {
@@ -316,31 +315,24 @@ pub fn simulate(problem: &Problem, config: &EngineConfig) -> Result<Trajectory, 
         let (x, d) = read(&rig, p, t[i], states[i - 1][1]);
         if x.iter().any(|v| !v.is_finite()) {
             return Err(SolveError::Failed {
-                solver: crate::solvers::SolverSpec::Engine(*config).id().to_string(),
+                solver: SolverSpec::Engine(*config).id().to_string(),
                 t_s: t[i],
                 message: "the engine's state is no longer finite".into(),
             });
         }
         states.push(x);
         drift.push(d);
-        slack.push(if is_slack(&rig) { 1.0 } else { 0.0 });
+        slack.push(is_slack(&rig));
     }
-    let mut columns = vec![Column {
-        name: "drift",
-        unit: "m",
-        values: drift,
-    }];
-    if config.string == StringModel::Rope {
-        columns.push(Column {
-            name: "slack",
-            unit: "1",
-            values: slack,
-        });
-    }
+    let diagnostics = Diagnostics {
+        drift: Some(drift),
+        slack: (config.string == StringModel::Rope).then_some(slack),
+        ..Diagnostics::default()
+    };
     Ok(Trajectory {
         t,
         states,
-        columns,
+        diagnostics,
         cost: Cost {
             wall_s: 0.0,
             steps: k,

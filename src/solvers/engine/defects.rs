@@ -18,10 +18,10 @@ fn chain(p: &Params, initial: State, kinematic_root: bool) -> Rig {
         dt_s: DT,
         substeps: 4,
         string: StringModel::Multibody,
-        precision: crate::solvers::engine::Precision::F64, // a label only; `Real` decides
+        precision: crate::spec::Precision::F64, // a label only; `Real` decides
     };
     let gr = crate::model::Groups::new(p);
-    let grid = crate::solvers::TimeGrid {
+    let grid = crate::spec::TimeGrid {
         sample_s: DT,
         n_intervals: 1,
     };
@@ -186,11 +186,11 @@ fn prescribed_anchor_errors(seconds: f64) -> (f64, f64) {
         anchor_frame: false,
     };
     let samples = (seconds / 0.05).round() as usize;
-    let grid = crate::solvers::TimeGrid {
+    let grid = crate::spec::TimeGrid {
         sample_s: 0.05,
         n_intervals: samples,
     };
-    let spec = crate::solvers::SolverSpec::Reference(crate::solvers::Tolerances {
+    let spec = crate::spec::SolverSpec::Reference(crate::spec::Tolerances {
         rtol: 1e-12,
         atol: 1e-14,
     });

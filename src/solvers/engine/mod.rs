@@ -1,4 +1,5 @@
-//! The physics-engine solvers `rapier-distance`, `rapier-rope` and `rapier-multibody`: rapier2d
+//! The physics-engine solvers `rapier-distance`, `rapier-rope` and `rapier-multibody`, each in
+//! f64 (`rapier2d-f64`) and f32 (`rapier2d`, ids ending `-f32`): rapier2d
 //! simulates the pendulum from bodies, a joint and a moving anchor, never from the Lagrange
 //! equations, so it is the testbed's independent witness.
 //!
@@ -17,50 +18,9 @@
 mod f32;
 mod f64;
 
-use serde::Serialize;
-
 use super::{Problem, Solver, Trajectory};
 use crate::error::SolveError;
-
-/// How the string is modelled in the engine.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum StringModel {
-    /// A bilateral distance constraint |O1 O2| = l (a stiff acceleration-based motor).
-    Distance,
-    /// rapier's one-sided rope joint: |O1 O2| <= l, so the string can go slack.
-    Rope,
-    /// Reduced coordinates: fixed root, revolute, massless string link, revolute, body, in the
-    /// anchor's frame.
-    Multibody,
-}
-
-impl StringModel {
-    pub const ALL: [(&'static str, StringModel); 3] = [
-        ("distance", StringModel::Distance),
-        ("rope", StringModel::Rope),
-        ("multibody", StringModel::Multibody),
-    ];
-}
-
-/// Which rapier build runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Precision {
-    F64,
-    F32,
-}
-
-/// A validated engine configuration.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct EngineConfig {
-    /// Engine step, s; divides the sample interval.
-    pub dt_s: f64,
-    /// rapier's solver substeps per step (`num_solver_iterations`).
-    pub substeps: usize,
-    pub string: StringModel,
-    pub precision: Precision,
-}
+use crate::spec::{EngineConfig, Precision};
 
 /// The engine solver for one configuration.
 pub struct Engine {

@@ -4,38 +4,35 @@
 //! T = 0 marked, energy-work residual, joint drift).
 
 use super::plot::{Curve, Panel, svg};
-use crate::compare::QUANTITIES;
+use crate::analysis::Analysis;
 use crate::model::Params;
-use crate::run::Outcome;
-use crate::scenario::{Body, ShapeKind};
+use crate::spec::{Body, Quantity, ShapeKind};
 
 /// Axis labels of the four quantities (' = d/dt).
 const LABELS: [&str; 4] = ["theta [rad]", "phi [rad]", "theta' [rad/s]", "phi' [rad/s]"];
 
 /// Every figure: (file name, SVG text).
-pub fn all(outcome: &Outcome) -> Vec<(String, String)> {
+pub fn all(a: &Analysis) -> Vec<(String, String)> {
     let mut figures = vec![
-        ("setup.svg".to_string(), setup(outcome)),
-        ("timeseries.svg".to_string(), timeseries(outcome)),
-        ("phase.svg".to_string(), phase(outcome)),
-        ("errors.svg".to_string(), errors(outcome)),
+        ("setup.svg".to_string(), setup(a)),
+        ("timeseries.svg".to_string(), timeseries(a)),
+        ("phase.svg".to_string(), phase(a)),
+        ("errors.svg".to_string(), errors(a)),
     ];
-    if let Some(d) = diagnostics(outcome) {
+    if let Some(d) = diagnostics(a) {
         figures.push(("diagnostics.svg".to_string(), d));
     }
     figures
 }
 
-fn tau(outcome: &Outcome, t: f64) -> f64 {
-    outcome.prepared.scenario.params.omega * t
+fn tau(a: &Analysis, t: f64) -> f64 {
+    a.scenario.params.omega * t
 }
 
-fn per_solver(outcome: &Outcome, f: impl Fn(usize, &[f64; 4]) -> (f64, f64)) -> Vec<Curve> {
-    outcome
-        .runs
-        .iter()
+fn per_solver(a: &Analysis, f: impl Fn(usize, &[f64; 4]) -> (f64, f64)) -> Vec<Curve> {
+    a.runs()
         .map(|r| Curve {
-            name: r.spec.id().to_string(),
+            name: r.id().to_string(),
             points: r
                 .trajectory
                 .states
@@ -47,13 +44,13 @@ fn per_solver(outcome: &Outcome, f: impl Fn(usize, &[f64; 4]) -> (f64, f64)) -> 
         .collect()
 }
 
-fn timeseries(outcome: &Outcome) -> String {
-    let t = &outcome.runs[0].trajectory.t;
+fn timeseries(a: &Analysis) -> String {
+    let t = &a.reference.trajectory.t;
     let panels: Vec<Panel> = (0..4)
         .map(|q| {
-            let curves = per_solver(outcome, |k, x| (tau(outcome, t[k]), x[q]));
+            let curves = per_solver(a, |k, x| (tau(a, t[k]), x[q]));
             Panel::new(
-                &format!("{} against tau = w t", QUANTITIES[q]),
+                &format!("{} against tau = w t", Quantity::ALL[q]),
                 "tau",
                 LABELS[q],
                 curves,
@@ -63,12 +60,12 @@ fn timeseries(outcome: &Outcome) -> String {
     svg(&panels, 2, (1200, 800))
 }
 
-fn phase(outcome: &Outcome) -> String {
+fn phase(a: &Analysis) -> String {
     let panels: Vec<Panel> = (0..2)
         .map(|q| {
-            let curves = per_solver(outcome, |_, x| (x[q], x[q + 2]));
+            let curves = per_solver(a, |_, x| (x[q], x[q + 2]));
             Panel::new(
-                &format!("phase portrait of {}", QUANTITIES[q]),
+                &format!("phase portrait of {}", Quantity::ALL[q]),
                 LABELS[q],
                 LABELS[q + 2],
                 curves,
@@ -78,26 +75,28 @@ fn phase(outcome: &Outcome) -> String {
     svg(&panels, 2, (1200, 500))
 }
 
-fn errors(outcome: &Outcome) -> String {
-    let reference = &outcome.runs[0].trajectory;
+fn errors(a: &Analysis) -> String {
+    let reference = &a.reference.trajectory;
     let panels: Vec<Panel> = (0..4)
         .map(|q| {
-            let curves = outcome.runs[1..]
+            let curves = a
+                .compared
                 .iter()
-                .map(|r| Curve {
-                    name: r.spec.id().to_string(),
-                    points: r
+                .map(|c| Curve {
+                    name: c.run.id().to_string(),
+                    points: c
+                        .run
                         .trajectory
                         .states
                         .iter()
                         .zip(&reference.states)
                         .zip(&reference.t)
-                        .map(|((x, y), &t)| (tau(outcome, t), x[q] - y[q]))
+                        .map(|((x, y), &t)| (tau(a, t), x[q] - y[q]))
                         .collect(),
                 })
                 .collect();
             let mut p = Panel::new(
-                &format!("|{} - reference|", QUANTITIES[q]),
+                &format!("|{} - reference|", Quantity::ALL[q]),
                 "tau",
                 LABELS[q],
                 curves,
@@ -109,40 +108,38 @@ fn errors(outcome: &Outcome) -> String {
     svg(&panels, 2, (1200, 800))
 }
 
-fn diagnostics(outcome: &Outcome) -> Option<String> {
-    let column = |name: &str| -> Vec<Curve> {
-        outcome
-            .runs
-            .iter()
+fn diagnostics(a: &Analysis) -> Option<String> {
+    let column = |pick: fn(&crate::solvers::Diagnostics) -> Option<&Vec<f64>>| -> Vec<Curve> {
+        a.runs()
             .filter_map(|r| {
-                let c = r.trajectory.columns.iter().find(|c| c.name == name)?;
+                let values = pick(&r.trajectory.diagnostics)?;
                 Some(Curve {
-                    name: r.spec.id().to_string(),
+                    name: r.id().to_string(),
                     points: r
                         .trajectory
                         .t
                         .iter()
-                        .zip(&c.values)
-                        .map(|(&t, &v)| (tau(outcome, t), v))
+                        .zip(values)
+                        .map(|(&t, &v)| (tau(a, t), v))
                         .collect(),
                 })
             })
             .collect()
     };
     let mut panels = Vec::new();
-    let tension = column("tension");
+    let tension = column(|d| d.tension.as_ref());
     if !tension.is_empty() {
         let mut p = Panel::new("string tension (T = 0 marked)", "tau", "T [N]", tension);
         p.hline = Some(0.0);
         panels.push(p);
     }
-    let energy = column("energy_residual");
+    let energy = column(|d| d.energy_residual.as_ref());
     if !energy.is_empty() {
         let mut p = Panel::new("|E - E0 - W|", "tau", "residual [J]", energy);
         p.log_y = true;
         panels.push(p);
     }
-    let drift = column("drift");
+    let drift = column(|d| d.drift.as_ref());
     if !drift.is_empty() {
         let mut p = Panel::new("joint drift ||O1 O2| - l|", "tau", "drift [m]", drift);
         p.log_y = true;
@@ -193,10 +190,10 @@ pub fn outline(p: &Params, body: &Body, o2: [f64; 2], phi: f64) -> Vec<(f64, f64
     }
 }
 
-fn setup(outcome: &Outcome) -> String {
-    let sc = &outcome.prepared.scenario;
+fn setup(a: &Analysis) -> String {
+    let sc = &a.scenario;
     let p = &sc.params;
-    let x0 = outcome.prepared.initial;
+    let x0 = a.initial;
     let ellipse: Vec<(f64, f64)> = (0..=96)
         .map(|k| {
             let [x, y] = p.anchor_position(k as f64 * p.period() / 96.0);

@@ -1,16 +1,18 @@
 //! A trajectory as CSV: `t,theta,phi,theta_dot,phi_dot` (s, rad, rad, rad/s, rad/s) then the
-//! solver's diagnostic columns. Numbers are written in ryu's shortest round-trip form
+//! solver's diagnostics (`tension` N, `energy_residual` J, `drift` m, `slack` 0/1, whichever it
+//! provides). Numbers are written in ryu's shortest round-trip form
 //! (`0.05`, `2.0914661524395018e-16`), so each parses back to the same f64.
 
-use crate::compare::QUANTITIES;
 use crate::solvers::Trajectory;
+use crate::spec::Quantity;
 
 /// The CSV bytes of `trajectory`.
 pub fn render(trajectory: &Trajectory) -> Vec<u8> {
     let mut w = ::csv::Writer::from_writer(Vec::new());
+    let columns = trajectory.diagnostics.columns();
     let mut header = vec!["t"];
-    header.extend(QUANTITIES);
-    header.extend(trajectory.columns.iter().map(|c| c.name));
+    header.extend(Quantity::ALL.map(Quantity::name));
+    header.extend(columns.iter().map(|c| c.0));
     w.write_record(&header)
         .expect("writing to memory cannot fail");
     let mut row: Vec<String> = Vec::with_capacity(header.len());
@@ -18,7 +20,7 @@ pub fn render(trajectory: &Trajectory) -> Vec<u8> {
         row.clear();
         row.push(number(*t));
         row.extend(x.iter().map(|&v| number(v)));
-        row.extend(trajectory.columns.iter().map(|c| number(c.values[k])));
+        row.extend(columns.iter().map(|c| number(c.2[k])));
         w.write_record(&row).expect("writing to memory cannot fail");
     }
     w.into_inner().expect("flushing to memory cannot fail")

@@ -5,10 +5,10 @@
 
 use serde::Serialize;
 
+use super::DiagnosticSummary;
 use crate::model::{Groups, Params};
 use crate::scenario::Scenario;
-use crate::series::Variant;
-use crate::solvers::Trajectory;
+use crate::spec::{SeriesSpec, SeriesVariant, SolverId};
 
 /// A mode within this distance (in units of w) of an integer n is "near" the resonance
 /// D_n = 0; the periodic response grows like 1/D_n there. 0.05 w is where a 1% forcing gives a
@@ -21,7 +21,7 @@ pub const TONGUE_WARN: f64 = 0.05;
 /// Above this mu, det M = 1 - mu cos^2 can approach zero and the equations turn stiff.
 pub const MU_WARN: f64 = 0.99;
 /// The small-forcing expansion is measured accurate (1e-8 relative at order 3) for responses
-/// below about 0.05 rad (`notes/series.md`).
+/// below about 0.05 rad (`docs/series.md`).
 pub const SMALL_FORCING_AMPLITUDE: f64 = 0.05;
 /// The corrected series is the small-mu expansion of the valid solution; above this mu its
 /// leading-order error is no longer small.
@@ -37,11 +37,7 @@ pub struct Warning {
 /// Every warning that follows from the scenario itself: the model's and its series'.
 pub fn scenario_warnings(sc: &Scenario) -> Vec<Warning> {
     let mut out = model_warnings(&sc.params, &sc.groups);
-    out.extend(series_warnings(
-        &sc.params,
-        &sc.groups,
-        &sc.series_variants(),
-    ));
+    out.extend(series_warnings(&sc.params, &sc.groups, &sc.series_specs()));
     out
 }
 
@@ -79,12 +75,13 @@ fn eq25_failures(gr: &Groups) -> Vec<String> {
 }
 
 /// Warnings about the series this scenario uses, as solvers or as its initial state.
-pub fn series_warnings(p: &Params, gr: &Groups, variants: &[Variant]) -> Vec<Warning> {
+pub fn series_warnings(p: &Params, gr: &Groups, specs: &[SeriesSpec]) -> Vec<Warning> {
     let mut out = Vec::new();
-    for v in variants {
+    for spec in specs {
+        let v = spec.variant;
         match v {
-            Variant::SmallForcing { .. } => {
-                let amplitude = v.harmonics(p, gr).amplitude_bound();
+            SeriesVariant::SmallForcing => {
+                let amplitude = crate::series::harmonics(*spec, p, gr).amplitude_bound();
                 if amplitude > SMALL_FORCING_AMPLITUDE {
                     out.push(Warning {
                         code: "series-amplitude",
@@ -96,7 +93,7 @@ pub fn series_warnings(p: &Params, gr: &Groups, variants: &[Variant]) -> Vec<War
                     });
                 }
             }
-            Variant::Corrected => {
+            SeriesVariant::Corrected => {
                 if gr.mu > CORRECTED_MU {
                     out.push(Warning {
                         code: "series-mu",
@@ -109,16 +106,15 @@ pub fn series_warnings(p: &Params, gr: &Groups, variants: &[Variant]) -> Vec<War
                     });
                 }
             }
-            Variant::Printed => {}
+            SeriesVariant::Printed => {}
         }
-        if matches!(v, Variant::Printed | Variant::Corrected) {
+        if matches!(v, SeriesVariant::Printed | SeriesVariant::Corrected) {
             let failures = eq25_failures(gr);
             if !failures.is_empty() {
                 out.push(Warning {
                     code: "series-domain",
                     message: format!(
-                        "series-{}: outside the paper's claimed domain, eq. (25): {}",
-                        v.name(),
+                        "series-{v}: outside the paper's claimed domain, eq. (25): {}",
                         failures.join(", ")
                     ),
                 });
@@ -178,19 +174,9 @@ pub fn model_warnings(p: &Params, gr: &Groups) -> Vec<Warning> {
     out
 }
 
-/// The first sample time at which the exact model's string tension is negative, if any.
-pub fn first_slack_time(trajectory: &Trajectory) -> Option<f64> {
-    let tension = trajectory.columns.iter().find(|c| c.name == "tension")?;
-    tension
-        .values
-        .iter()
-        .position(|&v| v < 0.0)
-        .map(|k| trajectory.t[k])
-}
-
 /// The slack-string warning for one solver's trajectory.
-pub fn slack_warning(solver: &str, trajectory: &Trajectory) -> Option<Warning> {
-    first_slack_time(trajectory).map(|t| Warning {
+pub fn slack_warning(solver: SolverId, d: &DiagnosticSummary) -> Option<Warning> {
+    d.first_slack_s.map(|t| Warning {
         code: "string-slack",
         message: format!(
             "{solver}: the string tension first goes negative at t = {} s; a real string would \

@@ -1,27 +1,29 @@
-//! report.html: one self-contained, well-formed (XHTML-compatible) file: the verdict, the
-//! tables, the figures as inline SVG, and an animation of the setup with every solver's body
-//! overlaid, drawn on a canvas by plain inline JavaScript from decimated trajectories embedded
-//! in the file. Nothing is fetched: no fonts, scripts or styles from elsewhere.
+//! report.html: one well-formed (XHTML-compatible) file: the verdict, the tables, the figures
+//! (the SVG files beside it, referenced by `<img>` so that no figure is stored twice), and an
+//! animation of the setup with every solver's body overlaid, drawn on a canvas by plain inline
+//! JavaScript from decimated trajectories embedded in the file. Nothing is fetched from
+//! elsewhere: no fonts, scripts or styles.
 
 use std::fmt::Write as _;
 
 use super::plot::colour;
-use super::{check_table, cost_table, error_table, inputs_table, verdict};
-use crate::check::xml;
-use crate::run::Outcome;
+use super::{NO_CHECKS, RELATIVE, check_table, tables, verdict};
+use crate::analysis::Analysis;
+use crate::render::xml;
 
 /// At most this many animation frames are embedded.
 const MAX_FRAMES: usize = 600;
 
-pub fn render(outcome: &Outcome, figures: &[(String, String)]) -> String {
-    let sc = &outcome.prepared.scenario;
+pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
+    let sc = &a.scenario;
     let mut s = String::new();
     s.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
     let _ = writeln!(s, "<title>solidpend report: {}</title>", xml(&sc.name));
     s.push_str(
         "<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#111}\
          table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}\
-         td:first-child,th:first-child{text-align:left}svg{max-width:100%;height:auto}\
+         td:first-child,th:first-child{text-align:left}img{max-width:100%;height:auto}\
+         td.pass{background:#e3f4e3}td.fail{background:#f8d7d7}td.skip{color:#777}\
          @media print{#animation{display:none}}</style>\n</head>\n<body>\n",
     );
     let _ = writeln!(s, "<h1>solidpend report: {}</h1>", xml(&sc.name));
@@ -29,67 +31,50 @@ pub fn render(outcome: &Outcome, figures: &[(String, String)]) -> String {
         let _ = writeln!(s, "<p>{}</p>", xml(d));
     }
     s.push_str("<h2>Verdict</h2>\n<ul>\n");
-    for v in verdict::sentences(outcome) {
+    for v in verdict::sentences(a) {
         let _ = writeln!(s, "<li>{}</li>", xml(&v));
     }
     s.push_str("</ul>\n<h2>Inputs and derived groups</h2>\n");
-    s.push_str(&table(&inputs_table(outcome)));
+    s.push_str(&tables::inputs(a).html());
     s.push_str("<h3>Warnings</h3>\n<ul>\n");
-    if outcome.warnings.is_empty() {
+    if a.warnings.is_empty() {
         s.push_str("<li>None.</li>\n");
     }
-    for w in &outcome.warnings {
+    for w in &a.warnings {
         let _ = writeln!(s, "<li>{}</li>", xml(&w.message));
     }
-    s.push_str("</ul>\n<h2>Errors against the reference</h2>\n<p>Relative is max-abs over the reference's max |quantity|.</p>\n");
-    s.push_str(&table(&error_table(outcome)));
+    let _ = writeln!(
+        s,
+        "</ul>\n<h2>Errors against the reference</h2>\n<p>{}</p>",
+        xml(RELATIVE)
+    );
+    s.push_str(&tables::errors(a).html());
     s.push_str("<h2>Cost</h2>\n");
-    s.push_str(&table(&cost_table(outcome)));
+    s.push_str(&tables::cost(a).html());
     s.push_str("<h2>Checks</h2>\n");
-    let checks = check_table(outcome);
-    if checks.starts_with('|') {
-        s.push_str(&table(&checks));
-    } else {
-        let _ = writeln!(s, "<p>{}</p>", xml(checks.trim()).replace('`', ""));
+    match check_table(a) {
+        Some(t) => s.push_str(&t.html()),
+        None => {
+            let _ = writeln!(s, "<p>{}</p>", xml(NO_CHECKS));
+        }
     }
     s.push_str("<h2>Animation</h2>\n");
-    s.push_str(&animation(outcome));
+    s.push_str(&animation(a));
     s.push_str("<h2>Figures</h2>\n");
-    for (name, svg) in figures {
-        let body = svg.find("<svg").map_or(svg.as_str(), |i| &svg[i..]);
+    for (name, _) in figures {
         let _ = writeln!(
             s,
-            "<figure><figcaption>{}</figcaption>\n{body}\n</figure>",
-            xml(name)
+            "<figure><figcaption>{name}</figcaption>\n<img src=\"{name}\" alt=\"{name}\"/>\n</figure>",
+            name = xml(name)
         );
     }
     s.push_str("</body>\n</html>\n");
     s
 }
 
-/// A Markdown table (as the report writes them) as an HTML table.
-fn table(md: &str) -> String {
-    let mut s = String::from("<table>\n");
-    for (i, line) in md.lines().filter(|l| l.starts_with('|')).enumerate() {
-        if i == 1 {
-            continue; // the |---| separator
-        }
-        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
-        let tag = if i == 0 { "th" } else { "td" };
-        s.push_str("<tr>");
-        for c in cells {
-            let _ = write!(s, "<{tag}>{}</{tag}>", xml(c));
-        }
-        s.push_str("</tr>\n");
-    }
-    s.push_str("</table>\n");
-    s
-}
-
-fn animation(outcome: &Outcome) -> String {
-    let sc = &outcome.prepared.scenario;
-    let p = &sc.params;
-    let t = &outcome.runs[0].trajectory.t;
+fn animation(a: &Analysis) -> String {
+    let p = &a.scenario.params;
+    let t = &a.reference.trajectory.t;
     let stride = t.len().div_ceil(MAX_FRAMES).max(1);
     let frames: Vec<usize> = (0..t.len()).step_by(stride).collect();
     let mut data = format!(
@@ -104,9 +89,8 @@ fn animation(outcome: &Outcome) -> String {
             .join(","),
     );
     data.push_str("],\"solvers\":[");
-    let solvers: Vec<String> = outcome
-        .runs
-        .iter()
+    let solvers: Vec<String> = a
+        .runs()
         .enumerate()
         .map(|(i, r)| {
             let c = colour(i);
@@ -119,7 +103,7 @@ fn animation(outcome: &Outcome) -> String {
             };
             format!(
                 "{{\"id\":\"{}\",\"colour\":\"rgb({},{},{})\",\"th\":[{}],\"ph\":[{}]}}",
-                r.spec.id(),
+                r.id(),
                 c.0,
                 c.1,
                 c.2,

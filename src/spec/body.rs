@@ -1,10 +1,21 @@
-//! A body given as a shape: parry2d computes its mass, its moment of inertia about the centre
-//! of mass, and the centre of mass itself, from which h = |attach - C| follows. The shape is
-//! kept so that drawings and the physics engine use the same solid the model does.
+//! How the body was given: its mass properties directly, or a shape whose mass, moment of
+//! inertia about the centre of mass and centre of mass parry2d computes (h = |attach - C|
+//! follows). The shape is kept so that drawings and the physics engine use the same solid the
+//! model does.
 
 use parry2d_f64::mass_properties::MassProperties;
 use parry2d_f64::math::Vector;
 use serde::Serialize;
+
+/// How the body's mass properties were given.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "given", rename_all = "kebab-case")]
+pub enum Body {
+    /// `mass`, `inertia` and `com_distance` directly.
+    MassProperties,
+    /// A shape whose mass properties parry2d computed.
+    Shape(Shape),
+}
 
 /// The outline of the solid, in its own frame (m).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -70,7 +81,7 @@ impl Shape {
 }
 
 /// Twice the signed area of a polygon (positive when counter-clockwise).
-pub(super) fn signed_area2(points: &[[f64; 2]]) -> f64 {
+pub fn signed_area2(points: &[[f64; 2]]) -> f64 {
     (0..points.len())
         .map(|i| {
             let [x0, y0] = points[i];
@@ -81,7 +92,7 @@ pub(super) fn signed_area2(points: &[[f64; 2]]) -> f64 {
 }
 
 /// Whether a counter-clockwise polygon is strictly convex (every turn a left turn).
-pub(super) fn is_strictly_convex_ccw(points: &[[f64; 2]]) -> bool {
+pub fn is_strictly_convex_ccw(points: &[[f64; 2]]) -> bool {
     let n = points.len();
     (0..n).all(|i| {
         let [ax, ay] = points[i];

@@ -1,0 +1,267 @@
+//! The analysis stage: one scenario in, one [`Analysis`] out, without I/O. [`prepare`] resolves
+//! the initial state (Newton shooting for the periodic orbit) and the solver selection, so that
+//! everything that can be refused is refused before any solver runs; [`execute`] runs the
+//! solvers and computes everything downstream needs: every solver's error metrics against the
+//! reference, the diagnostics' summaries, the warnings and the evaluated `[check]` bounds.
+//! The report, summary.json, the console table, JUnit and `check` only render an `Analysis`;
+//! none of them recomputes a metric.
+
+pub mod checks;
+pub mod metrics;
+pub mod warnings;
+
+use serde::Serialize;
+
+use crate::error::{InputError, SolveError};
+use crate::model::State;
+use crate::periodic::{self, PeriodicOrbit};
+use crate::scenario::{Initial, Scenario};
+use crate::solvers::{self, Problem, Trajectory};
+use crate::spec::{SolverId, SolverSpec};
+
+pub use checks::{CheckResult, CheckStatus};
+pub use metrics::{ErrorMetrics, QuantityError};
+pub use warnings::Warning;
+
+/// A scenario whose initial state is known and whose solver selection is checked: everything
+/// that can be refused has been refused by the time one of these exists.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    pub scenario: Scenario,
+    pub initial: State,
+    pub orbit: Option<PeriodicOrbit>,
+    /// The solvers to run, `reference` first.
+    pub specs: Vec<SolverSpec>,
+    pub warnings: Vec<Warning>,
+}
+
+impl Prepared {
+    /// What every solver of this scenario is given.
+    pub fn problem(&self) -> Problem<'_> {
+        let sc = &self.scenario;
+        Problem {
+            params: &sc.params,
+            groups: &sc.groups,
+            body: &sc.body,
+            initial: self.initial,
+            grid: sc.time,
+        }
+    }
+}
+
+/// Summaries of a trajectory's diagnostics (each `None` when the solver does not provide it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct DiagnosticSummary {
+    /// The smallest string tension of the exact model along the trajectory, N.
+    pub min_tension_n: Option<f64>,
+    /// The first sample time with negative tension, s.
+    pub first_slack_s: Option<f64>,
+    /// max |E - E0 - W|, J.
+    pub max_abs_energy_residual_j: Option<f64>,
+    /// max ||O1 O2| - l| of the engine, m.
+    pub max_abs_drift_m: Option<f64>,
+    /// The fraction of samples at which the engine's rope carried no force.
+    pub slack_fraction: Option<f64>,
+}
+
+impl DiagnosticSummary {
+    fn of(t: &Trajectory) -> DiagnosticSummary {
+        let d = &t.diagnostics;
+        let max_abs = |v: &Option<Vec<f64>>| {
+            v.as_ref()
+                .map(|v| v.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
+        };
+        DiagnosticSummary {
+            min_tension_n: d
+                .tension
+                .as_ref()
+                .map(|v| v.iter().copied().fold(f64::INFINITY, f64::min)),
+            first_slack_s: d
+                .tension
+                .as_ref()
+                .and_then(|v| v.iter().position(|&x| x < 0.0).map(|k| t.t[k])),
+            max_abs_energy_residual_j: max_abs(&d.energy_residual),
+            max_abs_drift_m: max_abs(&d.drift),
+            slack_fraction: d
+                .slack
+                .as_ref()
+                .map(|s| s.iter().filter(|&&b| b).count() as f64 / s.len() as f64),
+        }
+    }
+}
+
+/// One solver's trajectory and what was computed from it.
+#[derive(Clone, Debug)]
+pub struct SolverRun {
+    pub spec: SolverSpec,
+    pub trajectory: Trajectory,
+    pub diagnostics: DiagnosticSummary,
+}
+
+impl SolverRun {
+    pub fn id(&self) -> SolverId {
+        self.spec.id()
+    }
+}
+
+/// A solver other than the reference, with its errors against the reference.
+#[derive(Clone, Debug)]
+pub struct Compared {
+    pub run: SolverRun,
+    pub error: ErrorMetrics,
+}
+
+/// Everything known about one finished scenario.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    pub scenario: Scenario,
+    /// The state every numerical solver started from.
+    pub initial: State,
+    pub orbit: Option<PeriodicOrbit>,
+    /// The yardstick.
+    pub reference: SolverRun,
+    /// The reference's max |quantity|, per quantity: the response amplitudes.
+    pub amplitudes: [f64; 4],
+    /// Every other solver that ran, in registry order.
+    pub compared: Vec<Compared>,
+    /// The paper's own ODE against its printed series, when both ran: how closely the paper's
+    /// two solutions agree with each other (their own "full agreement").
+    pub paper_ode_vs_printed: Option<ErrorMetrics>,
+    /// Model warnings plus the trajectory warnings (slack string).
+    pub warnings: Vec<Warning>,
+    pub checks: Vec<CheckResult>,
+}
+
+impl Analysis {
+    /// The reference, then every compared solver.
+    pub fn runs(&self) -> impl Iterator<Item = &SolverRun> {
+        std::iter::once(&self.reference).chain(self.compared.iter().map(|c| &c.run))
+    }
+
+    /// The compared solver `id`, if it ran.
+    pub fn find(&self, id: SolverId) -> Option<&Compared> {
+        self.compared.iter().find(|c| c.run.id() == id)
+    }
+}
+
+/// Checks the `--solvers` selection against the scenario and resolves the initial state.
+/// `selection` lists solver ids; `reference` always runs whether listed or not.
+pub fn prepare(scenario: Scenario, selection: Option<&[SolverId]>) -> Result<Prepared, InputError> {
+    let specs = select(&scenario, selection)?;
+    let (initial, orbit) = match scenario.initial {
+        Initial::State { state } => (state, None),
+        Initial::Periodic => {
+            let orbit = periodic::find(&scenario.params, &scenario.groups).map_err(|e| {
+                InputError::Unsatisfiable {
+                    file: scenario.source.clone(),
+                    key: "initial.from = \"periodic\"".into(),
+                    message: e.message,
+                }
+            })?;
+            (orbit.initial, Some(orbit))
+        }
+        Initial::Series { series } => (
+            crate::series::harmonics(series, &scenario.params, &scenario.groups)
+                .state(scenario.params.omega, 0.0),
+            None,
+        ),
+    };
+    let warnings = warnings::scenario_warnings(&scenario);
+    Ok(Prepared {
+        scenario,
+        initial,
+        orbit,
+        specs,
+        warnings,
+    })
+}
+
+fn select(
+    scenario: &Scenario,
+    selection: Option<&[SolverId]>,
+) -> Result<Vec<SolverSpec>, InputError> {
+    let Some(ids) = selection else {
+        return Ok(scenario.solvers.clone());
+    };
+    if let Some(id) = ids.iter().find(|id| scenario.find_solver(**id).is_none()) {
+        return Err(InputError::Argument {
+            message: format!(
+                "--solvers: scenario `{}` ({}) does not configure `{id}`: add it to its \
+                 [solvers] table",
+                scenario.name, scenario.source
+            ),
+        });
+    }
+    Ok(scenario
+        .solvers
+        .iter()
+        .filter(|s| s.id() == SolverId::Reference || ids.contains(&s.id()))
+        .copied()
+        .collect())
+}
+
+/// Runs every selected solver and analyses the results; `on_solver` is called with each id
+/// before it starts.
+pub fn execute(
+    prepared: Prepared,
+    on_solver: &mut dyn FnMut(SolverId),
+) -> Result<Analysis, SolveError> {
+    let problem = prepared.problem();
+    let mut runs = Vec::with_capacity(prepared.specs.len());
+    for spec in &prepared.specs {
+        on_solver(spec.id());
+        let trajectory = solvers::run(spec, &problem)?;
+        runs.push(SolverRun {
+            spec: *spec,
+            diagnostics: DiagnosticSummary::of(&trajectory),
+            trajectory,
+        });
+    }
+    let mut runs = runs.into_iter();
+    let reference = runs
+        .next()
+        .expect("the reference always runs (prepare puts it first)");
+    let amplitudes = metrics::amplitudes(&reference.trajectory.states);
+    let compared: Vec<Compared> = runs
+        .map(|run| Compared {
+            error: metrics::against(
+                &reference.trajectory.states,
+                &run.trajectory.states,
+                &amplitudes,
+            ),
+            run,
+        })
+        .collect();
+    let errors: Vec<(SolverId, ErrorMetrics)> =
+        compared.iter().map(|c| (c.run.id(), c.error)).collect();
+    let states = |id| {
+        compared
+            .iter()
+            .find(|c| c.run.id() == id)
+            .map(|c| &c.run.trajectory.states)
+    };
+    let paper_ode_vs_printed = match (states(SolverId::PaperOde), states(SolverId::SeriesPrinted)) {
+        (Some(ode), Some(series)) => {
+            Some(metrics::against(series, ode, &metrics::amplitudes(series)))
+        }
+        _ => None,
+    };
+    let mut all_warnings = prepared.warnings.clone();
+    all_warnings.extend(
+        std::iter::once(&reference)
+            .chain(compared.iter().map(|c| &c.run))
+            .filter_map(|r| warnings::slack_warning(r.id(), &r.diagnostics)),
+    );
+    let checks = checks::evaluate(&prepared.scenario.checks, &errors);
+    Ok(Analysis {
+        scenario: prepared.scenario,
+        initial: prepared.initial,
+        orbit: prepared.orbit,
+        reference,
+        amplitudes,
+        compared,
+        paper_ode_vs_printed,
+        warnings: all_warnings,
+        checks,
+    })
+}

@@ -1,0 +1,63 @@
+//! `[check]` results as JUnit XML: one test suite per scenario, one test case per bound, so a
+//! CI system shows every bound as a test.
+
+use std::fmt::Write as _;
+
+use super::xml;
+use crate::analysis::CheckResult;
+
+/// The test case's name: `solver quantity metric bound`.
+pub fn case_name(r: &CheckResult) -> String {
+    format!(
+        "{} {} {} {}",
+        r.bound.solver,
+        r.bound.quantity,
+        r.bound.metric,
+        r.bound.text()
+    )
+}
+
+/// JUnit XML for `(scenario, results)` in order.
+pub fn render(scenarios: &[(&str, &[CheckResult])]) -> String {
+    let all: Vec<&CheckResult> = scenarios.iter().flat_map(|(_, r)| r.iter()).collect();
+    let failures = all.iter().filter(|r| !r.passed()).count();
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        s,
+        "<testsuites name=\"solidpend check\" tests=\"{}\" failures=\"{failures}\">",
+        all.len()
+    );
+    for (name, cases) in scenarios {
+        let fails = cases.iter().filter(|r| !r.passed()).count();
+        let _ = writeln!(
+            s,
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{fails}\">",
+            xml(name),
+            cases.len()
+        );
+        for r in cases.iter() {
+            let _ = write!(
+                s,
+                "    <testcase classname=\"{}\" name=\"{}\"",
+                xml(name),
+                xml(&case_name(r))
+            );
+            if r.passed() {
+                s.push_str("/>\n");
+            } else {
+                let measured = r
+                    .measured
+                    .map_or("nothing (not run)".into(), |v| format!("{v:e}"));
+                let _ = writeln!(
+                    s,
+                    ">\n      <failure message=\"measured {}, bound {}\"/>\n    </testcase>",
+                    xml(&measured),
+                    xml(&r.bound.text())
+                );
+            }
+        }
+        s.push_str("  </testsuite>\n");
+    }
+    s.push_str("</testsuites>\n");
+    s
+}

@@ -1,0 +1,56 @@
+//! Every output format, as pure functions from an [`Analysis`] (or a study) to bytes: the CSV
+//! trajectories ([`csv`]), summary.json ([`summary`]), the tables ([`tables`], one
+//! [`table::Table`] model rendered to Markdown, HTML and text), JUnit ([`junit`]), the console
+//! lines ([`console`]), the report with its figures ([`report`]) and the convergence plots
+//! ([`convergence`]). Nothing here computes a metric or touches the file system: the analysis
+//! computed the numbers and `output` writes the bytes.
+
+pub mod console;
+pub mod convergence;
+pub mod csv;
+pub mod junit;
+pub mod report;
+pub mod summary;
+pub mod table;
+pub mod tables;
+
+use crate::analysis::Analysis;
+
+/// The name of the per-folder file that holds wall-clock times. Everything else in a
+/// scenario's folder is a function of the inputs alone (so the committed reports regenerate
+/// byte for byte); this file is not, and `.gitignore` keeps it out of the repository.
+pub const TIMING_FILE: &str = "timing.json";
+
+/// The files of one scenario's output folder, name and contents.
+pub fn scenario_files(analysis: &Analysis) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = analysis
+        .runs()
+        .map(|r| (format!("{}.csv", r.id()), csv::render(&r.trajectory)))
+        .collect();
+    files.push(("summary.json".into(), summary::render(analysis)));
+    files.push((TIMING_FILE.into(), summary::timing(analysis)));
+    files.extend(report::render(analysis));
+    files
+}
+
+/// Escapes text for XML character data and attributes.
+pub fn xml(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A number to 3 significant digits: plain between 0.01 and 10^4, scientific outside.
+pub fn sig(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if !v.is_finite() {
+        "n/a".into()
+    } else if (1e-2..1e4).contains(&v.abs()) {
+        let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.2e}")
+    }
+}

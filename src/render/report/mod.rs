@@ -1,0 +1,80 @@
+//! The comparison report written beside each scenario's CSV and summary.json: `report.md`,
+//! `report.html` (the figures are the SVG files beside it, referenced, not copied; the
+//! animation is plain inline JavaScript; nothing is fetched from elsewhere) and the figures
+//! themselves. Every renderer here is pure and reads only the [`Analysis`].
+
+mod figures;
+mod html;
+pub mod plot;
+pub mod verdict;
+
+use std::fmt::Write as _;
+
+use super::tables;
+use crate::analysis::Analysis;
+
+pub use figures::outline;
+
+/// The report's files: (name, bytes).
+pub fn render(a: &Analysis) -> Vec<(String, Vec<u8>)> {
+    let figures = figures::all(a);
+    let md = markdown(a, &figures);
+    let html = html::render(a, &figures);
+    let mut files: Vec<(String, Vec<u8>)> = figures
+        .into_iter()
+        .map(|(name, svg)| (name, svg.into_bytes()))
+        .collect();
+    files.push(("report.md".into(), md.into_bytes()));
+    files.push(("report.html".into(), html.into_bytes()));
+    files
+}
+
+/// The `[check]` results of one scenario as a table, or `None` when it sets no bounds.
+fn check_table(a: &Analysis) -> Option<super::table::Table> {
+    let rows: Vec<(&str, &crate::analysis::CheckResult)> = a
+        .checks
+        .iter()
+        .map(|r| (a.scenario.name.as_str(), r))
+        .collect();
+    (!rows.is_empty()).then(|| tables::checks(&rows, false))
+}
+
+const NO_CHECKS: &str = "No [check] bounds are set for this scenario.";
+const RELATIVE: &str = "Relative is max-abs over the reference's max |quantity|.";
+
+fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
+    let sc = &a.scenario;
+    let mut s = format!("# solidpend report: {}\n\n", sc.name);
+    if let Some(d) = &sc.description {
+        let _ = writeln!(s, "{d}\n");
+    }
+    s.push_str("## Verdict\n\n");
+    for v in verdict::sentences(a) {
+        let _ = writeln!(s, "- {v}");
+    }
+    s.push_str("\n## Inputs and derived groups\n\n");
+    s.push_str(&tables::inputs(a).markdown());
+    s.push_str("\n### Warnings\n\n");
+    if a.warnings.is_empty() {
+        s.push_str("None.\n");
+    }
+    for w in &a.warnings {
+        let _ = writeln!(s, "- {}", w.message);
+    }
+    let _ = write!(s, "\n## Errors against the reference\n\n{RELATIVE}\n\n");
+    s.push_str(&tables::errors(a).markdown());
+    s.push_str("\n## Cost\n\n");
+    s.push_str(&tables::cost(a).markdown());
+    s.push_str("\n## Checks\n\n");
+    match check_table(a) {
+        Some(t) => s.push_str(&t.markdown()),
+        None => {
+            let _ = writeln!(s, "{NO_CHECKS}");
+        }
+    }
+    s.push_str("\n## Figures\n\n");
+    for (name, _) in figures {
+        let _ = writeln!(s, "![{name}]({name})\n");
+    }
+    s
+}

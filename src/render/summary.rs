@@ -1,0 +1,125 @@
+//! summary.json: the scenario's inputs, derived groups, initial state (with the periodic
+//! orbit's Floquet multipliers), warnings, the evaluated checks, and per solver its settings,
+//! cost (steps, right-hand-side evaluations), diagnostics' summaries and its max-abs, RMS and
+//! relative difference against the reference. Wall times are not in it (they are not a
+//! function of the inputs): [`timing`] writes them to their own file.
+
+use serde::Serialize;
+
+use crate::analysis::{Analysis, CheckResult, DiagnosticSummary, ErrorMetrics, Warning};
+use crate::model::{Groups, State};
+use crate::periodic::PeriodicOrbit;
+use crate::scenario::Scenario;
+use crate::spec::{SolverId, SolverSpec};
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    solidpend_version: &'static str,
+    scenario: &'a Scenario,
+    groups: GroupsOut,
+    initial: InitialOut<'a>,
+    /// The reference's max |quantity|, rad and rad/s.
+    amplitudes: Amplitudes,
+    warnings: &'a [Warning],
+    checks: &'a [CheckResult],
+    solvers: Vec<SolverOut<'a>>,
+}
+
+#[derive(Serialize)]
+struct GroupsOut {
+    #[serde(flatten)]
+    groups: Groups,
+    omega_n: f64,
+    big_omega: f64,
+}
+
+#[derive(Serialize)]
+struct InitialOut<'a> {
+    /// [theta, phi, theta_dot, phi_dot] at t = 0, rad and rad/s.
+    state: State,
+    periodic_orbit: Option<&'a PeriodicOrbit>,
+}
+
+#[derive(Serialize)]
+struct Amplitudes {
+    theta: f64,
+    phi: f64,
+    theta_dot: f64,
+    phi_dot: f64,
+}
+
+#[derive(Serialize)]
+struct SolverOut<'a> {
+    id: SolverId,
+    config: &'a SolverSpec,
+    steps: u64,
+    /// Right-hand-side evaluations; null for the engine and the series, which evaluate none.
+    rhs_evals: Option<u64>,
+    diagnostics: &'a DiagnosticSummary,
+    /// Null for the reference itself.
+    error_vs_reference: Option<&'a ErrorMetrics>,
+}
+
+/// The JSON bytes of `analysis`'s summary.
+pub fn render(a: &Analysis) -> Vec<u8> {
+    let groups = a.scenario.groups;
+    let [theta, phi, theta_dot, phi_dot] = a.amplitudes;
+    let solvers = a
+        .runs()
+        .map(|r| SolverOut {
+            id: r.id(),
+            config: &r.spec,
+            steps: r.trajectory.cost.steps,
+            rhs_evals: r.trajectory.cost.rhs_evals,
+            diagnostics: &r.diagnostics,
+            error_vs_reference: a.find(r.id()).map(|c| &c.error),
+        })
+        .collect();
+    let summary = Summary {
+        solidpend_version: env!("CARGO_PKG_VERSION"),
+        scenario: &a.scenario,
+        groups: GroupsOut {
+            omega_n: groups.omega_n(),
+            big_omega: groups.big_omega(),
+            groups,
+        },
+        initial: InitialOut {
+            state: a.initial,
+            periodic_orbit: a.orbit.as_ref(),
+        },
+        amplitudes: Amplitudes {
+            theta,
+            phi,
+            theta_dot,
+            phi_dot,
+        },
+        warnings: &a.warnings,
+        checks: &a.checks,
+        solvers,
+    };
+    json(&summary)
+}
+
+/// timing.json: each solver's wall-clock time, s. Kept apart from summary.json because it
+/// changes from run to run while nothing of the physics does.
+pub fn timing(a: &Analysis) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row {
+        id: SolverId,
+        wall_s: f64,
+    }
+    let rows: Vec<Row> = a
+        .runs()
+        .map(|r| Row {
+            id: r.id(),
+            wall_s: r.trajectory.cost.wall_s,
+        })
+        .collect();
+    json(&serde_json::json!({ "scenario": a.scenario.name, "solvers": rows }))
+}
+
+fn json(v: &impl Serialize) -> Vec<u8> {
+    let mut bytes = serde_json::to_vec_pretty(v).expect("the summary serializes");
+    bytes.push(b'\n');
+    bytes
+}

@@ -1,0 +1,133 @@
+//! One table model, rendered by small pure functions to Markdown, HTML and aligned console
+//! text, so that a table is built once from the analysis and every format shows the same
+//! cells.
+
+use std::fmt::Write as _;
+
+use super::xml;
+
+/// A cell's text and, optionally, a class the HTML renderer attaches (`pass`, `fail`, ...).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    pub text: String,
+    pub class: Option<&'static str>,
+}
+
+impl<T: Into<String>> From<T> for Cell {
+    fn from(text: T) -> Cell {
+        Cell {
+            text: text.into(),
+            class: None,
+        }
+    }
+}
+
+impl Cell {
+    pub fn with_class(text: impl Into<String>, class: &'static str) -> Cell {
+        Cell {
+            text: text.into(),
+            class: Some(class),
+        }
+    }
+}
+
+/// A header and rows; the first column is text (left-aligned), the rest are values.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Table {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<Cell>>,
+}
+
+impl Table {
+    pub fn new(header: &[&str]) -> Table {
+        Table {
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    pub fn row(&mut self, cells: Vec<Cell>) {
+        debug_assert_eq!(cells.len(), self.header.len());
+        self.rows.push(cells);
+    }
+
+    /// A GitHub-flavoured Markdown table (`|` in cells escaped).
+    pub fn markdown(&self) -> String {
+        let esc = |s: &str| s.replace('|', "\\|");
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "| {} |",
+            self.header
+                .iter()
+                .map(|h| esc(h))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let _ = writeln!(s, "|{}", "---|".repeat(self.header.len()));
+        for row in &self.rows {
+            let cells: Vec<String> = row.iter().map(|c| esc(&c.text)).collect();
+            let _ = writeln!(s, "| {} |", cells.join(" | "));
+        }
+        s
+    }
+
+    /// An HTML table (XML-escaped; classes on cells that have one).
+    pub fn html(&self) -> String {
+        let mut s = String::from("<table>\n<tr>");
+        for h in &self.header {
+            let _ = write!(s, "<th>{}</th>", xml(h));
+        }
+        s.push_str("</tr>\n");
+        for row in &self.rows {
+            s.push_str("<tr>");
+            for c in row {
+                match c.class {
+                    Some(class) => {
+                        let _ = write!(s, "<td class=\"{class}\">{}</td>", xml(&c.text));
+                    }
+                    None => {
+                        let _ = write!(s, "<td>{}</td>", xml(&c.text));
+                    }
+                }
+            }
+            s.push_str("</tr>\n");
+        }
+        s.push_str("</table>\n");
+        s
+    }
+
+    /// Plain text with columns padded to their widest cell, `indent` before each line.
+    pub fn text(&self, indent: &str) -> String {
+        let widths: Vec<usize> = (0..self.header.len())
+            .map(|i| {
+                self.rows
+                    .iter()
+                    .map(|r| r[i].text.chars().count())
+                    .chain([self.header[i].chars().count()])
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |cells: Vec<&str>| {
+            let padded: Vec<String> = cells
+                .iter()
+                .zip(&widths)
+                .enumerate()
+                .map(|(i, (c, &w))| {
+                    if i == 0 {
+                        format!("{c:<w$}")
+                    } else {
+                        format!("{c:>w$}")
+                    }
+                })
+                .collect();
+            format!("{indent}{}\n", padded.join("  ").trim_end())
+        };
+        let mut s = line(self.header.iter().map(String::as_str).collect());
+        for row in &self.rows {
+            s.push_str(&line(row.iter().map(|c| c.text.as_str()).collect()));
+        }
+        s
+    }
+}
