@@ -8,6 +8,7 @@ mod closed_form;
 mod convergence;
 mod engine;
 mod helpers;
+mod layering;
 mod model;
 mod periodic;
 mod report;
