@@ -19,7 +19,7 @@ use crate::spec::Tolerances;
 pub const RESIDUAL_TOL: f64 = 1e-10;
 /// Shooting integrates at these tolerances whatever the scenario's reference uses: the orbit
 /// must be accurate to well below RESIDUAL_TOL, and at rtol 1e-12 the flow is (the reference
-/// numbers of `model.md` were made at rtol 1e-12).
+/// numbers of `docs/model.md` were made at rtol 1e-12).
 pub const SHOOTING_TOL: Tolerances = Tolerances {
     rtol: 1e-12,
     atol: 1e-16,
@@ -157,7 +157,7 @@ impl OdeSystem<20> for Variational<'_> {
 }
 
 /// The first-order (linear) periodic response theta = T1 sin tau, phi = P1 sin tau of
-/// `notes/series.md`, as the Newton starting point. Zero where it does not exist.
+/// `docs/series.md`, as the Newton starting point. Zero where it does not exist.
 fn linear_guess(p: &Params, gr: &Groups) -> State {
     let d1 = gr.resonance[0];
     let t1 = gr.eps * gr.delta * (gr.big_omega2 - 1.0 + gr.mu) / d1;

@@ -15,7 +15,7 @@ use crate::spec::{SeriesSpec, SeriesVariant, SolverId};
 /// response about 20x its static value for a single mode.
 pub const RESONANCE_WARN: f64 = 0.05;
 /// With vertical forcing, 2 nu within this distance of an integer k is "near" a parametric
-/// tongue, where the periodic orbit may be unstable (model.md: nu_slow = 0.4997 gives a
+/// tongue, where the periodic orbit may be unstable (docs/model.md: nu_slow = 0.4997 gives a
 /// multiplier of modulus 1.032 at sigma = 0.02).
 pub const TONGUE_WARN: f64 = 0.05;
 /// Above this mu, det M = 1 - mu cos^2 can approach zero and the equations turn stiff.

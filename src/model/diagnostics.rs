@@ -1,5 +1,5 @@
 //! Solver-independent diagnostics of a state: the string tension, the mechanical energy and
-//! the power the moving anchor feeds in (`model.md`, "String tension" and "Energy and work").
+//! the power the moving anchor feeds in (`docs/model.md`, "String tension" and "Energy and work").
 //! A trajectory of any solver can be checked with these: a negative tension means a real
 //! string would have gone slack, and E(t) - E(0) - int P dt must stay zero.
 

@@ -21,7 +21,7 @@ impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
 /// [ l h cos(θ-φ)  h^2 + J/m   ] [φ''] = [  l h sin(θ-φ) θ'^2 + h w^2 (a sin wt cos φ - b cos wt sin φ) - g h sin φ ]
 /// ```
 ///
-/// (the equations of `model.md` divided by m). The determinant l^2 (h^2 + J/m - h^2 cos^2)
+/// (the equations of `docs/model.md` divided by m). The determinant l^2 (h^2 + J/m - h^2 cos^2)
 /// is positive because J > 0 is validated.
 pub fn accelerations<D: Scalar>(p: &Params, t: f64, x: &[D; 4]) -> [D; 2] {
     let [theta, phi, theta_dot, phi_dot] = *x;
@@ -49,7 +49,7 @@ pub fn rhs<D: Scalar>(p: &Params, t: f64, x: &[D; 4]) -> [D; 4] {
 }
 
 /// Second derivatives `[theta'', phi'']` with respect to tau of the dimensionless form of
-/// `model.md` (`x` holds theta, phi and their tau-derivatives):
+/// `docs/model.md` (`x` holds theta, phi and their tau-derivatives):
 ///
 /// ```text
 /// M = [[1, eps c], [(mu/eps) c, 1]]

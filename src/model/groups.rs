@@ -1,5 +1,5 @@
 //! Dimensionless groups, linear mode frequencies and forced-resonance distances derived from
-//! the physical parameters, exactly as defined in `notes/model.md`.
+//! the physical parameters, exactly as defined in `docs/model.md`.
 //!
 //! Note that the paper prints Omega^2 = g h / (h^2 + J/m), which has units of 1/s^2; the form
 //! used here divides by w^2 as the non-dimensionalisation requires.

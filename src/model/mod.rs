@@ -1,4 +1,4 @@
-//! The physical model of `notes/model.md`: validated physical parameters, the anchor's
+//! The physical model of `docs/model.md`: validated physical parameters, the anchor's
 //! kinematics, the derived dimensionless groups, the exact Lagrange equations, the paper's own
 //! ODE (13)-(14), and the solver-independent diagnostics (string tension, energy, anchor power).
 //!

@@ -1,4 +1,4 @@
-//! The paper's own ODE, eqs. (13)-(14) exactly as printed ("paper-ode" in `notes/series.md`),
+//! The paper's own ODE, eqs. (13)-(14) exactly as printed ("paper-ode" in `docs/series.md`),
 //! evaluated in physical variables so that any integrator can run it beside the exact
 //! equations. The paper validated its series against this system, not against the physics;
 //! integrating both is what shows why its figures agree while the physics does not.
@@ -57,7 +57,7 @@ pub fn accelerations(p: &Params, gr: &Groups, t: f64, x: &State) -> [f64; 2] {
 }
 
 /// Physical second derivatives `[theta'', phi'']` (rad/s^2) of the *consistent* pair: (13)-(14)
-/// with the errata of `notes/series.md` fixed, read with expansion parameter `e` (the exact
+/// with the errata of `docs/series.md` fixed, read with expansion parameter `e` (the exact
 /// equations truncated at third order in the angles when e = h/l):
 ///
 /// ```text

@@ -1,4 +1,4 @@
-//! The "corrected" variant: the paper's method done right (`notes/series.md`): the consistent
+//! The "corrected" variant: the paper's method done right (`docs/series.md`): the consistent
 //! hierarchy (errata fixed, gravity cubics restored) solved exactly with A = B = 0, e = h/l,
 //! and the same mapping theta = (h/l) Theta, phi = (h/l) Phi:
 //!

@@ -1,5 +1,5 @@
 //! The "printed" variant: eqs. (23) and (22) of the paper with A = B = 0, exactly as printed
-//! (`notes/series.md`), with e = l/h (the paper's eps^-1 as stated) and the paper's mapping
+//! (`docs/series.md`), with e = l/h (the paper's eps^-1 as stated) and the paper's mapping
 //! theta = (h/l) Theta, phi = (h/l) Phi. This is what a reader who takes the paper at its word
 //! computes; its errors against the physics are the paper's.
 //!

@@ -1,4 +1,4 @@
-//! The "small-forcing" variant (`notes/series.md`): physical angles, exact in eps, mu and
+//! The "small-forcing" variant (`docs/series.md`): physical angles, exact in eps, mu and
 //! omega_n, expanded in the forcing amplitudes (delta, sigma). Order 1 keeps T1, P1; order 2
 //! adds the second harmonic T2, P2; order 3 adds T31, P31 (first harmonic) and T33, P33
 //! (third). The error is O(lambda^(k+1)) at order k for forcing scaled by lambda.

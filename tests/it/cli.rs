@@ -268,7 +268,7 @@ fn series_warnings_name_their_cause() {
 
 #[test]
 fn explain_warns_near_a_parametric_tongue() {
-    // model.md's tongue: eps = 200, mu = 0.5, sigma = 0.02, nu_slow = 0.4997 (2 nu = 0.9994).
+    // docs/model.md's tongue: eps = 200, mu = 0.5, sigma = 0.02, nu_slow = 0.4997 (2 nu = 0.9994).
     let p = solidpend::model::Params {
         g: 9.81,
         l: 1.0,

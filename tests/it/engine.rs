@@ -91,7 +91,7 @@ fn orders(errors: &[f64]) -> Vec<f64> {
 fn every_formulation_converges_at_first_order() {
     // moderate.toml over 60 s at dt = 4e-3, 2e-3, 1e-3 with 4 substeps (sampled every 0.04 s,
     // a multiple of each dt). Measured orders: distance 1.14, 1.07; rope 0.99, 1.00;
-    // multibody 1.01, 1.01 (notes/rapier.md: order 1).
+    // multibody 1.01, 1.01 (docs/engine.md: order 1).
     let sc = shipped("moderate");
     for string in STRINGS {
         let specs: Vec<_> = std::iter::once(REFERENCE)
@@ -110,7 +110,7 @@ fn every_formulation_converges_at_first_order() {
                 "{string:?}: observed order {order}"
             );
         }
-        // At dt = 1e-3 the measured errors are 1.52e-5 (distance; notes/rapier.md: 1.5e-5),
+        // At dt = 1e-3 the measured errors are 1.52e-5 (distance; docs/engine.md: 1.5e-5),
         // 1.73e-4 (rope), 8.0e-5 (multibody) rad; the bounds are 2x those.
         let bound = match string {
             StringModel::Distance => 3e-5,

@@ -1,11 +1,12 @@
 //! The one integration-test crate (built once): a module per area. Every numerical test
 //! compares against an independent truth (a closed form, a different integrator or
-//! formulation, or the numbers of `notes/model.md`) with a named tolerance whose origin is
+//! formulation, or the numbers of `docs/model.md`) with a named tolerance whose origin is
 //! stated beside it.
 
 mod cli;
 mod closed_form;
 mod convergence;
+mod docs;
 mod engine;
 mod helpers;
 mod layering;

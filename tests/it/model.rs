@@ -1,6 +1,6 @@
 //! The model against independent forms: the dimensional and dimensionless equations, the
 //! tension against the body's moment balance, energy minus work along a trajectory, the
-//! groups and mode frequencies against `model.md` and against a linearised eigenproblem,
+//! groups and mode frequencies against `docs/model.md` and against a linearised eigenproblem,
 //! the paper's ODE against its own uncollected printed form, and shapes against closed forms.
 
 use approx::assert_relative_eq;
@@ -94,7 +94,7 @@ fn energy_minus_work_stays_constant_with_a_moving_anchor() {
     assert!(worst < 1e-13 * energy_scale, "residual {worst:e} J");
 }
 
-/// The table of `model.md`: (h, Omega, nu_slow, nu_fast), printed to 4 significant digits.
+/// The table of `docs/model.md`: (h, Omega, nu_slow, nu_fast), printed to 4 significant digits.
 const MODEL_MD_MODES: [(f64, f64, f64, f64); 3] = [
     (50.0, 0.5477, 0.5446, 8.994),
     (200.0, 0.2738, 0.2735, 8.956),
@@ -113,7 +113,7 @@ fn groups_match_model_md() {
         assert_relative_eq!(gr.eps, h, max_relative = 1e-15);
         assert_relative_eq!(gr.mu, 0.75, max_relative = 1e-12);
         assert_relative_eq!(gr.gamma, gr.mu / (gr.eps * gr.eps), max_relative = 1e-12);
-        // model.md rounds omega_n^2 = 9.81/0.7004^2 = 19.9976 to 20.
+        // docs/model.md rounds omega_n^2 = 9.81/0.7004^2 = 19.9976 to 20.
         assert!((gr.omega_n2 - 20.0).abs() < 0.005);
         for (ours, printed) in [
             (gr.big_omega(), big_omega),
@@ -155,7 +155,7 @@ fn mode_frequencies_are_roots_of_the_resonance_polynomial_and_linear_eigenvalues
 
 #[test]
 fn paper_ode_satisfies_its_printed_uncollected_form() {
-    // Evaluate both sides of (13)-(14) exactly as series.md prints them, with the solver's
+    // Evaluate both sides of (13)-(14) exactly as docs/series.md prints them, with the solver's
     // Theta'' and Phi'' substituted: the residuals must vanish.
     let p = shipped("paper-h50").params;
     let gr = Groups::new(&p);

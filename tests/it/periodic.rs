@@ -1,4 +1,4 @@
-//! Newton shooting against `model.md`'s periodic orbits of the paper scenarios, against an
+//! Newton shooting against `docs/model.md`'s periodic orbits of the paper scenarios, against an
 //! independent integrator (RK4 must return to the orbit after one period), and against the
 //! known parametric instability; and its refusal at a resonance.
 
@@ -10,7 +10,7 @@ use solidpend::spec::TimeGrid;
 
 use crate::helpers::shipped;
 
-/// model.md's orbits: (h, theta'(0), phi'(0)) with ' = d/dtau, printed to 4 significant digits.
+/// docs/model.md's orbits: (h, theta'(0), phi'(0)) with ' = d/dtau, printed to 4 significant digits.
 const MODEL_MD_ORBITS: [(f64, f64, f64); 3] = [
     (50.0, -1.921e-3, -1.069e-2),
     (200.0, 4.645e-3, -2.047e-3),
@@ -30,12 +30,12 @@ fn paper_orbits_match_model_md_and_return_under_rk4() {
         let x0 = orbit.initial;
         let (ours_thp, ours_php) = (x0[2] / p.omega, x0[3] / p.omega);
         eprintln!(
-            "h = {h}: theta'(0) = {ours_thp:.7e} (model.md {thp:e}), phi'(0) = {ours_php:.7e} \
-             (model.md {php:e}), residual {:.1e}, max |lambda| - 1 = {:.1e}",
+            "h = {h}: theta'(0) = {ours_thp:.7e} (docs/model.md {thp:e}), phi'(0) = {ours_php:.7e} \
+             (docs/model.md {php:e}), residual {:.1e}, max |lambda| - 1 = {:.1e}",
             orbit.residual,
             orbit.max_modulus - 1.0
         );
-        // model.md prints 4 significant digits: agreement to half a unit in the last digit.
+        // docs/model.md prints 4 significant digits: agreement to half a unit in the last digit.
         assert!((ours_thp - thp).abs() <= 0.5e-3 * 10f64.powf(thp.abs().log10().floor()));
         assert!((ours_php - php).abs() <= 0.5e-3 * 10f64.powf(php.abs().log10().floor()));
         // By the forcing's symmetry the orbit passes through theta = phi = 0 at t = 0.
@@ -84,7 +84,7 @@ fn monodromy_preserves_phase_volume() {
     );
 }
 
-/// model.md's confirmed parametric instability: eps = 200, mu = 0.5, sigma = 0.02 and
+/// docs/model.md's confirmed parametric instability: eps = 200, mu = 0.5, sigma = 0.02 and
 /// nu_slow = 0.4997 give a Floquet multiplier of modulus 1.032.
 fn tongue_params() -> Params {
     let mut p = Params {
@@ -110,7 +110,7 @@ fn parametric_tongue_orbit_is_unstable_with_model_md_multiplier() {
     assert!((gr.nu_slow - 0.4997).abs() < 1e-12 && (gr.mu - 0.5).abs() < 1e-12);
     let orbit = periodic::find(&p, &gr).unwrap();
     eprintln!("tongue: max |lambda| = {:.6}", orbit.max_modulus);
-    // model.md prints 1.032: agreement to its last digit.
+    // docs/model.md prints 1.032: agreement to its last digit.
     assert!(
         (orbit.max_modulus - 1.032).abs() <= 5e-4,
         "{}",

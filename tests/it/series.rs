@@ -109,7 +109,7 @@ fn against_ode(p: &Params, variant: SeriesVariant, f: impl Fn(f64, &[f64; 4]) ->
         .fold(0.0, f64::max)
 }
 
-/// series.md's spot value: eps = 200, mu = 0.5, omega_n^2 = 64 (Omega = 0.4), delta = 2e-3,
+/// docs/series.md's spot value: eps = 200, mu = 0.5, omega_n^2 = 64 (Omega = 0.4), delta = 2e-3,
 /// sigma = 1e-3, with l = 1 m, h = 200 m, J/m = h^2 and a, b, w to match.
 fn spot() -> Params {
     let g = 9.81;
@@ -266,7 +266,7 @@ fn slope(hs: &[f64], errors: &[f64]) -> f64 {
 fn printed_series_agrees_with_the_paper_ode_at_slope_minus_one() {
     // The paper's own comparison: its printed series against RK4 of its printed (13)-(14)
     // (here DOP853, one period, started on the series' state). The agreement improves like
-    // 1/eps (series.md: slope -1); measured 3.39e-5, 1.69e-5, 8.43e-6, 4.21e-6 rad: -1.00.
+    // 1/eps (docs/series.md: slope -1); measured 3.39e-5, 1.69e-5, 8.43e-6, 4.21e-6 rad: -1.00.
     let hs = [50.0, 100.0, 200.0, 400.0];
     let errors: Vec<f64> = hs
         .iter()
@@ -281,7 +281,7 @@ fn printed_series_agrees_with_the_paper_ode_at_slope_minus_one() {
     let s = slope(&hs, &errors);
     eprintln!("printed vs paper-ode: {errors:?}, slope {s:.3}");
     assert!((s + 1.0).abs() < 0.05, "slope {s}");
-    // ... while the same printed series is O(1) off the physics (series.md: Phi too small by
+    // ... while the same printed series is O(1) off the physics (docs/series.md: Phi too small by
     // about eps^2): its error against the exact orbit exceeds the whole response.
     let p = paper(200.0);
     assert!(series_error(&p, SeriesVariant::Printed) > 1e-2);
@@ -291,7 +291,7 @@ fn printed_series_agrees_with_the_paper_ode_at_slope_minus_one() {
 fn corrected_series_solves_the_consistent_pair_faster_than_eps_cubed() {
     // The corrected hierarchy, read as the paper reads its expansion (e = l/h), is the
     // perturbation solution of the consistent pair (errata fixed, cubics restored) through
-    // e^2, so their disagreement falls at least like eps^-3 (series.md: slope -3). Measured
+    // e^2, so their disagreement falls at least like eps^-3 (docs/series.md: slope -3). Measured
     // 9.0e-14 rad at h = 50 and 7.5e-16 at h = 100 (slope -6.9), after which rounding (1e-16)
     // dominates; so only h = 50 and 100 are compared.
     let errors: Vec<f64> = [50.0, 100.0]
@@ -334,7 +334,7 @@ fn corrected_series_solves_the_consistent_pair_faster_than_eps_cubed() {
 
 #[test]
 fn printed_variant_reproduces_the_printed_formulas() {
-    // Numbers worked out by hand-written Python from series.md's printed (23)/(22) at the spot
+    // Numbers worked out by hand-written Python from docs/series.md's printed (23)/(22) at the spot
     // value (e = l/h, times h/l), independently of this implementation.
     let p = spot();
     let hm = harmonics(SeriesVariant::Printed, 3, &p, &Groups::new(&p));

@@ -18,7 +18,7 @@ use crate::model::{Params, State};
 use crate::solvers::{Cost, Diagnostics, Problem, Trajectory};
 use crate::spec::{Body, EngineConfig, ShapeKind, SolverSpec, StringModel};
 
-/// The distance formulation's motor stiffness: notes/rapier.md measured 1e6 drifting 1.7e-5 m
+/// The distance formulation's motor stiffness: docs/engine.md measured 1e6 drifting 1.7e-5 m
 /// and >= 1e9 holding the length; 1e12 is far into the rigid range.
 const DISTANCE_STIFFNESS: f64 = 1e12;
 
@@ -197,7 +197,7 @@ fn multibody(problem: &Problem, config: &EngineConfig, kinematic_root: bool) -> 
         RigidBodyBuilder::fixed()
     });
     // The string link carries no mass properties at all: any link mass biases the result
-    // (notes/rapier.md: 1e-3 kg gives a 6e-3 rad plateau), and none keeps the reduced mass
+    // (docs/engine.md: 1e-3 kg gives a 6e-3 rad plateau), and none keeps the reduced mass
     // matrix invertible.
     let link = world.insert_body(
         RigidBodyBuilder::dynamic()
@@ -345,7 +345,7 @@ pub fn simulate(problem: &Problem, config: &EngineConfig) -> Result<Trajectory, 
 fn step(rig: &mut Rig, p: &Params, t: f64, t_next: f64) {
     if rig.anchor_frame {
         // In the anchor's frame the anchor's acceleration acts as extra gravity; mid-step is
-        // 2.5-4x more accurate than either end (notes/rapier.md).
+        // 2.5-4x more accurate than either end (docs/engine.md).
         let [ax, ay] = p.anchor_acceleration(0.5 * (t + t_next));
         // Paper (Y down) -> engine (Y up): a_up = (ax, -ay).
         rig.world.gravity = v(-ax, -p.g + ay);

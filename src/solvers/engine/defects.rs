@@ -1,5 +1,5 @@
 //! Regression tests documenting rapier 0.36.1's kinematic-multibody-root defect, run for both
-//! precisions. The defect (`notes/rapier.md`, confirmed here): a multibody whose root is a
+//! precisions. The defect (`docs/engine.md`, confirmed here): a multibody whose root is a
 //! kinematic body driven with `set_next_kinematic_position` never moves its root, so the
 //! anchor's motion never reaches the pendulum; and even with a fixed anchor (a = b = 0) such a
 //! chain swings with the wrong free period (2.49 s against 3.52 s, about a factor sqrt 2). The
@@ -111,7 +111,7 @@ fn kinematic_multibody_root_gives_the_wrong_free_period() {
     );
     // The fixed-root chain is right to the amplitude correction of a 0.01 rad swing.
     assert!((fixed_root - expected).abs() < 1e-3 * expected);
-    // rapier.md measured 2.49 s against 3.51 s (a factor of about sqrt 2).
+    // docs/engine.md measured 2.49 s against 3.51 s (a factor of about sqrt 2).
     assert!(
         (kinematic_root - expected).abs() > 0.2 * expected,
         "kinematic root period {kinematic_root}: the defect may be fixed"

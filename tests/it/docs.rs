@@ -1,0 +1,55 @@
+//! The documents the code cites are in the repository: every `docs/<name>.md` named in the
+//! source, tests, benches, examples and scenarios exists, and nothing cites the notes outside
+//! the project (a clone must be complete).
+
+use std::path::Path;
+
+fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files(&path, out);
+        } else if path
+            .extension()
+            .is_some_and(|e| e == "rs" || e == "toml" || e == "md")
+        {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn every_cited_document_is_in_the_repository() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut all = Vec::new();
+    for dir in ["src", "tests", "benches", "examples", "scenarios"] {
+        files(&root.join(dir), &mut all);
+    }
+    let mut cited = 0;
+    for file in &all {
+        let text = std::fs::read_to_string(file).unwrap();
+        assert!(
+            !text.contains(concat!("notes", "/")),
+            "{} cites the shared notes, which are outside the repository",
+            file.display()
+        );
+        for (i, _) in text.match_indices("docs/") {
+            let name: String = text[i..]
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || matches!(c, '/' | '.' | '_' | '-'))
+                .collect();
+            let name = name.trim_end_matches('.');
+            if name.ends_with(".md") {
+                cited += 1;
+                assert!(
+                    root.join(name).is_file(),
+                    "{} cites {name}, which does not exist",
+                    file.display()
+                );
+            }
+        }
+    }
+    // The model, series and engine notes are cited dozens of times; finding none would mean
+    // this test stopped reading the files.
+    assert!(cited > 30, "only {cited} citations found");
+}
