@@ -8,6 +8,7 @@ mod closed_form;
 mod convergence;
 mod docs;
 mod engine;
+mod goldens;
 mod helpers;
 mod layering;
 mod model;

@@ -2,6 +2,12 @@
 //! SVG `<text>` and laid out with plotters' built-in estimate). Log axes are drawn as log10 of
 //! the values on linear axes, labelled so. Every series gets its own colour, odd ones dashed,
 //! so coinciding curves stay visible, and a legend entry.
+//!
+//! A dashed curve is one `<polyline>` with `stroke-dasharray`, not plotters' dashed series
+//! (which writes a polyline per dash and made the figures several times larger): plotters
+//! has no dash attribute, so every curve is drawn solid and [`svg`] then marks the strokes of
+//! the dashed colours. That is exact because a colour belongs to one curve in a figure, and
+//! its legend sample is dashed too.
 
 use plotters::prelude::*;
 
@@ -72,8 +78,29 @@ fn transform(v: f64, log: bool) -> f64 {
     }
 }
 
+/// The dash pattern of the dashed curves (px on, px off).
+const DASH: &str = "10 6";
+
+fn is_dashed(i: usize) -> bool {
+    i % 2 == 1
+}
+
 /// The panels laid out `cols` per row in one SVG of `size` pixels.
 pub fn svg(panels: &[Panel], cols: usize, size: (u32, u32)) -> String {
+    let mut out = solid_svg(panels, cols, size);
+    let most = panels.iter().map(|p| p.curves.len()).max().unwrap_or(0);
+    for i in (0..most).filter(|&i| is_dashed(i)) {
+        let c = colour(i);
+        let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
+        out = out.replace(
+            &format!("{stroke} stroke-width="),
+            &format!("{stroke} stroke-dasharray=\"{DASH}\" stroke-width="),
+        );
+    }
+    out
+}
+
+fn solid_svg(panels: &[Panel], cols: usize, size: (u32, u32)) -> String {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
@@ -177,12 +204,8 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
     }
     for (i, (curve, pts)) in panel.curves.iter().zip(pts).enumerate() {
         let style = colour(i).stroke_width(2);
-        let drawn = if i % 2 == 1 {
-            chart.draw_series(DashedLineSeries::new(pts, 10, 6, style))
-        } else {
-            chart.draw_series(LineSeries::new(pts, style))
-        };
-        drawn
+        chart
+            .draw_series(LineSeries::new(pts, style))
             .expect("drawing to a string")
             .label(curve.name.clone())
             .legend(move |(x, y)| {

@@ -1,0 +1,128 @@
+//! The committed reports are goldens: regenerating them changes no byte, so a diff under
+//! `reports/` always means the physics (or the rendering) changed. Each shipped paper
+//! scenario is analysed afresh and every file it renders is compared with the committed one;
+//! the committed folder must hold exactly the rendered files (less the CSVs and timing.json,
+//! which `.gitignore` keeps out).
+//!
+//! Bytes must match. Only where they do not is the text compared token by token, numbers to
+//! 1e-9 relative, so that a platform whose libm differs in a last digit still passes while any
+//! other change fails with the first differing token.
+
+use std::path::Path;
+
+use solidpend::analysis;
+use solidpend::render::{self, TIMING_FILE};
+
+use solidpend::scenario::Scenario;
+
+/// The scenarios whose reports are committed (reports/README.md gives the command).
+pub const SHIPPED_REPORTS: [&str; 4] = ["paper-h50", "paper-h200", "paper-h400", "paper-flywheel"];
+
+/// Relative tolerance for numbers when the bytes differ: a last-digit difference of a libm.
+const NUMBER_RTOL: f64 = 1e-9;
+
+fn committed(name: &str) -> bool {
+    !name.ends_with(".csv") && name != TIMING_FILE
+}
+
+/// Splits text into numbers and the text between them.
+fn tokens(s: &str) -> Vec<Result<f64, &str>> {
+    let mut out = Vec::new();
+    let bytes = s.as_bytes();
+    let (mut i, mut text_start) = (0, 0);
+    while i < bytes.len() {
+        let starts_number = bytes[i].is_ascii_digit()
+            || (matches!(bytes[i], b'-' | b'.')
+                && bytes.get(i + 1).is_some_and(u8::is_ascii_digit));
+        if starts_number {
+            let mut j = i + 1;
+            while j < bytes.len()
+                && (bytes[j].is_ascii_digit()
+                    || matches!(bytes[j], b'.' | b'e' | b'E')
+                    || (matches!(bytes[j], b'-' | b'+') && matches!(bytes[j - 1], b'e' | b'E')))
+            {
+                j += 1;
+            }
+            if let Ok(v) = s[i..j].parse::<f64>() {
+                out.push(Err(&s[text_start..i]));
+                out.push(Ok(v));
+                text_start = j;
+                i = j;
+                continue;
+            }
+        }
+        i += 1;
+    }
+    out.push(Err(&s[text_start..]));
+    out
+}
+
+/// `None` when `fresh` matches `golden` (bytes, or numbers to NUMBER_RTOL); else where not.
+fn difference(golden: &str, fresh: &str) -> Option<String> {
+    if golden == fresh {
+        return None;
+    }
+    let (a, b) = (tokens(golden), tokens(fresh));
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        let same = match (x, y) {
+            (Ok(x), Ok(y)) => (x - y).abs() <= NUMBER_RTOL * x.abs().max(y.abs()),
+            (Err(x), Err(y)) => x == y,
+            _ => false,
+        };
+        if !same {
+            return Some(format!("token {k}: committed {x:?}, fresh {y:?}"));
+        }
+    }
+    (a.len() != b.len()).then(|| format!("{} tokens committed, {} fresh", a.len(), b.len()))
+}
+
+#[test]
+fn slow_committed_reports_regenerate_byte_for_byte() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports");
+    for name in SHIPPED_REPORTS {
+        // Loaded by the repository-relative path the regeneration command gives (cargo runs
+        // integration tests from the package root), because a report records its source.
+        let scenario = Scenario::load(Path::new(&format!("scenarios/{name}.toml"))).unwrap();
+        let a = analysis::execute(analysis::prepare(scenario, None).unwrap(), &mut |_| {}).unwrap();
+        let files: Vec<(String, Vec<u8>)> = render::scenario_files(&a)
+            .into_iter()
+            .filter(|(f, _)| committed(f))
+            .collect();
+        let mut on_disk: Vec<String> = std::fs::read_dir(root.join(name))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|f| committed(f))
+            .collect();
+        on_disk.sort();
+        let mut rendered: Vec<String> = files.iter().map(|(f, _)| f.clone()).collect();
+        rendered.sort();
+        assert_eq!(
+            on_disk, rendered,
+            "reports/{name}: the committed files are stale"
+        );
+        for (file, bytes) in &files {
+            let golden = std::fs::read_to_string(root.join(name).join(file)).unwrap();
+            let fresh = std::str::from_utf8(bytes).unwrap();
+            if let Some(d) = difference(&golden, fresh) {
+                panic!(
+                    "reports/{name}/{file} does not regenerate ({d}); if the change is meant, \
+                     regenerate with the command in reports/README.md"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_golden_comparison_tells_numbers_from_text() {
+    assert_eq!(difference("a 1.5e-3 b", "a 1.5e-3 b"), None);
+    // A last-digit difference passes; a real one fails, and so does changed text.
+    assert_eq!(difference("x 0.1234567890123", "x 0.1234567890124"), None);
+    assert!(difference("x 0.1234", "x 0.1235").is_some());
+    assert!(difference("theta 1", "phi 1").is_some());
+    assert!(difference("1 2", "1 2 3").is_some());
+    assert_eq!(
+        tokens("p=-3.5e-7,x"),
+        vec![Err("p="), Ok(-3.5e-7), Err(",x")]
+    );
+}
