@@ -110,7 +110,7 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
 }
 
 #[test]
-fn the_embedded_default_runs_from_any_directory() {
+fn slow_the_embedded_default_runs_from_any_directory() {
     let dir = tempfile::tempdir().unwrap();
     let assert = solidpend()
         .current_dir(dir.path())

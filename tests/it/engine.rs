@@ -88,7 +88,7 @@ fn orders(errors: &[f64]) -> Vec<f64> {
 }
 
 #[test]
-fn every_formulation_converges_at_first_order() {
+fn slow_every_formulation_converges_at_first_order() {
     // moderate.toml over 60 s at dt = 4e-3, 2e-3, 1e-3 with 4 substeps (sampled every 0.04 s,
     // a multiple of each dt). Measured orders: distance 1.14, 1.07; rope 0.99, 1.00;
     // multibody 1.01, 1.01 (docs/engine.md: order 1).
@@ -126,7 +126,7 @@ fn every_formulation_converges_at_first_order() {
 }
 
 #[test]
-fn distance_drift_is_second_order_and_multibody_drift_is_zero() {
+fn slow_distance_drift_is_second_order_and_multibody_drift_is_zero() {
     let sc = shipped("moderate");
     let dts = [4e-3, 2e-3, 1e-3];
     let distance = runs(
@@ -156,7 +156,7 @@ fn distance_drift_is_second_order_and_multibody_drift_is_zero() {
 }
 
 #[test]
-fn f32_stops_improving_below_a_millisecond() {
+fn slow_f32_stops_improving_below_a_millisecond() {
     // Distance joint on moderate.toml: f64 keeps halving its error with dt, while f32 reaches
     // its floor near dt = 1e-3 and then gets worse (measured: f32 3.5e-5, 1.9e-5, 3.6e-5,
     // 6.5e-5 rad at dt = 2e-3 .. 2.5e-4; f64 3.2e-5, 1.5e-5, 7.4e-6, 3.7e-6).
@@ -188,7 +188,7 @@ fn f32_stops_improving_below_a_millisecond() {
 }
 
 #[test]
-fn energy_with_a_fixed_anchor_has_the_engines_first_order_error() {
+fn slow_energy_with_a_fixed_anchor_has_the_engines_first_order_error() {
     // With a = b = 0 the energy is conserved; the engine's energy error must shrink in
     // proportion to dt. Measured relative drifts over 60 s at dt = 2e-3, 1e-3, 5e-4: distance
     // 8.4e-5, 4.2e-5, 2.1e-5; rope 9.7e-3, 5.6e-3, 3.0e-3; multibody 7.8e-4, 3.9e-4, 2.0e-4.

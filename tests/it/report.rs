@@ -124,7 +124,7 @@ fn a_report_with_only_the_core_solvers() {
 }
 
 #[test]
-fn a_report_with_every_solver() {
+fn slow_a_report_with_every_solver() {
     let dir = tempfile::tempdir().unwrap();
     let folder = run_into(dir.path(), "paper-h200", &[]);
     // paper-h200 runs every solver this build knows.

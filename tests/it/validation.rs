@@ -1,10 +1,14 @@
-//! One data-driven case per validation rule: each mutates a valid scenario, runs
-//! `solidpend run` on it, and asserts exit code 2, the offending key in the message, and that
-//! nothing was written. `check` is the only caller, so a new rule is one line.
-
-use std::path::Path;
+//! One data-driven case per validation rule: each mutates a valid scenario, hands it to the
+//! library's parser and `analysis::prepare` (what `run` does before any solver starts), and
+//! asserts the refusal names the offending key and the rule. `check` is the only caller, so a
+//! new rule is one line. A handful of cases go through the binary for its exit code 2 and
+//! for writing nothing.
 
 use assert_cmd::Command;
+
+use solidpend::analysis;
+use solidpend::scenario::Scenario;
+use solidpend::spec::SolverId;
 
 /// A small valid scenario; each case replaces one line (or appends one).
 const BASE: &str = r#"name = "base"
@@ -28,8 +32,37 @@ reference = { rtol = 1e-10, atol = 1e-12 }
 rk4 = { dt = 1e-3 }
 "#;
 
-/// Runs `solidpend run` on `text` and asserts it is refused, naming `key` (and `also`).
-fn check_with_args(text: &str, args: &[&str], key: &str, also: &str) {
+/// What the library says when it refuses `text` (parsing, validation, then the initial
+/// state and `selection`, as `run` does before any solver starts); panics if it accepts.
+fn refusal(text: &str, selection: Option<&[SolverId]>) -> String {
+    let error = match Scenario::parse(text, "case.toml", Some("case")) {
+        Err(e) => e,
+        Ok(scenario) => match analysis::prepare(scenario, selection) {
+            Err(e) => e,
+            Ok(_) => panic!("accepted:\n{text}"),
+        },
+    };
+    error.to_string()
+}
+
+/// Asserts that `text` is refused with a message naming `key` and `also` and the file.
+fn check(text: &str, key: &str, also: &str) {
+    check_message(&refusal(text, None), key, also);
+}
+
+fn check_selection(text: &str, selection: &[SolverId], key: &str, also: &str) {
+    check_message(&refusal(text, Some(selection)), key, also);
+}
+
+fn check_message(message: &str, key: &str, also: &str) {
+    assert!(message.contains(key), "message lacks `{key}`:\n{message}");
+    assert!(message.contains(also), "message lacks `{also}`:\n{message}");
+}
+
+/// Runs `solidpend run` on `text` and asserts exit code 2, a message naming `key` and `also`,
+/// no panic, and nothing written: for the few cases that guard the binary's behaviour (the
+/// rules themselves are tested through the library above, one case per rule).
+fn check_binary(text: &str, args: &[&str], key: &str, also: &str) {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("case.toml");
     std::fs::write(&file, text).unwrap();
@@ -44,25 +77,44 @@ fn check_with_args(text: &str, args: &[&str], key: &str, also: &str) {
         .assert()
         .code(2);
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
-    assert!(stderr.contains(key), "message lacks `{key}`:\n{stderr}");
-    assert!(stderr.contains(also), "message lacks `{also}`:\n{stderr}");
+    check_message(&stderr, key, also);
     assert!(
         stderr.contains("case.toml") || args.iter().any(|a| a.starts_with("--solvers")),
         "message lacks the file:\n{stderr}"
     );
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!out.exists(), "output written despite the error");
-    assert!(empty_of_outputs(dir.path()));
+    assert!(
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .all(|e| e.unwrap().file_name() == "case.toml")
+    );
 }
 
-fn empty_of_outputs(dir: &Path) -> bool {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .all(|e| e.unwrap().file_name() == "case.toml")
-}
-
-fn check(text: &str, key: &str, also: &str) {
-    check_with_args(text, &[], key, also);
+#[test]
+fn the_binary_refuses_bad_input_with_exit_code_2_and_writes_nothing() {
+    // One case per kind of refusal: syntax, schema, a rule, an argument, an unsatisfiable
+    // request (no periodic orbit at a resonance).
+    check_binary(
+        &replace("length = 1.0", "length = = 1.0"),
+        &[],
+        "line 3",
+        "column",
+    );
+    check_binary(&replace("mass = 2.0", "massa = 2.0"), &[], "body", "massa");
+    check_binary(
+        &replace("mass = 2.0", "mass = -2.0"),
+        &[],
+        "body.mass",
+        "> 0",
+    );
+    check_binary(BASE, &["--solvers", "rk5"], "rk5", "known solvers");
+    check_binary(
+        &at_resonance(),
+        &[],
+        "initial.from",
+        "forced resonance is n = 1",
+    );
 }
 
 fn replace(line: &str, with: &str) -> String {
@@ -296,25 +348,25 @@ fn initial_state_choices_are_checked() {
 
 #[test]
 fn solver_selection_must_name_configured_solvers() {
-    check_with_args(BASE, &["--solvers", "rk5"], "rk5", "known solvers");
-    check_with_args(
-        BASE,
-        &["--solvers", "paper-ode"],
+    check_message(
+        &refusal(BASE, Some(&[SolverId::PaperOde])),
         "paper-ode",
         "does not configure",
     );
 }
 
-#[test]
-fn a_periodic_orbit_at_a_resonance_is_refused_naming_it() {
-    // omega_n = sqrt(g/l)/w = 1 exactly: the string pendulum's own frequency is the forcing's.
-    // With h tiny against l the slow mode sits on n = 1 and D1 ~ 0: no periodic response.
-    let text = BASE
-        .replacen("theta = 0.05", "from = \"periodic\"", 1)
+/// omega_n = sqrt(g/l)/w = 1 exactly: the string pendulum's own frequency is the forcing's.
+/// With h tiny against l the slow mode sits on n = 1 and D1 ~ 0: no periodic response.
+fn at_resonance() -> String {
+    BASE.replacen("theta = 0.05", "from = \"periodic\"", 1)
         .replacen("com_distance = 2.0", "com_distance = 1e-3", 1)
         .replacen("inertia = 0.5", "inertia = 1e-3", 1)
-        .replacen("omega = 2.0", "omega = 3.1320919526731652", 1);
-    check(&text, "initial.from", "forced resonance is n = 1");
+        .replacen("omega = 2.0", "omega = 3.1320919526731652", 1)
+}
+
+#[test]
+fn a_periodic_orbit_at_a_resonance_is_refused_naming_it() {
+    check(&at_resonance(), "initial.from", "forced resonance is n = 1");
 }
 
 #[test]
@@ -352,9 +404,9 @@ fn engine_settings_are_checked() {
         "solvers.rapier",
         "stiffness",
     );
-    check_with_args(
+    check_selection(
         &with("dt = 1e-3"),
-        &["--solvers", "rapier-rope"],
+        &[SolverId::RapierRope],
         "rapier-rope",
         "does not configure",
     );
