@@ -57,8 +57,12 @@ pub fn accelerations(p: &Params, gr: &Groups, t: f64, x: &State) -> [f64; 2] {
 }
 
 /// Physical second derivatives `[theta'', phi'']` (rad/s^2) of the *consistent* pair: (13)-(14)
-/// with the errata of `docs/series.md` fixed, read with expansion parameter `e` (the exact
-/// equations truncated at third order in the angles when e = h/l):
+/// with the errata of `docs/series.md` fixed, read with expansion parameter `e`. With
+/// e = h/l it is the exact equations truncated at e^3 in the paper's bookkeeping: third
+/// order in the angles except the cubic of the vertical forcing in the phi equation
+/// (+gamma e^4 sigma Phi^3 cos tau / 6, one order further), so its error is O(x^5) with a
+/// fixed anchor, O(x^4) with horizontal forcing and O(sigma x^3) with vertical forcing (a test
+/// measures the three orders):
 ///
 /// ```text
 /// Theta'' + omega_n^2 Theta = delta sin tau - e (Phi'' + Theta sigma cos tau) - (e^2/2) Theta^2 delta sin tau

@@ -11,6 +11,7 @@ mod diagnostics;
 pub mod dop853;
 pub mod engine;
 pub mod paper_ode;
+pub mod paper_ode_consistent;
 pub mod reference;
 pub mod rk4;
 pub mod series;
@@ -33,6 +34,9 @@ pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
         SolverSpec::FixedStep { id, dt_s } => match id {
             SolverId::Rk4 => Box::new(rk4::Rk4 { dt_s }),
             SolverId::PaperOde => Box::new(paper_ode::PaperOde { dt_s }),
+            SolverId::PaperOdeConsistent => {
+                Box::new(paper_ode_consistent::PaperOdeConsistent { dt_s })
+            }
             other => unreachable!("{other} is not a fixed-step solver (validation checks kinds)"),
         },
         SolverSpec::Engine(config) => Box::new(engine::Engine { config }),

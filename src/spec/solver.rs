@@ -38,6 +38,9 @@ pub enum SolverId {
     Rk4,
     /// Classical RK4 on the paper's eqs. (13)-(14) as printed.
     PaperOde,
+    /// Classical RK4 on (13)-(14) with the errata fixed and the cubics restored, e = h/l: the
+    /// exact equations truncated at e^3 in the paper's bookkeeping.
+    PaperOdeConsistent,
     /// rapier2d-f64 with a bilateral distance joint.
     RapierDistance,
     /// rapier2d-f64 with a one-sided rope joint.
@@ -81,7 +84,7 @@ impl SolverId {
         use {Precision::*, SeriesVariant as V, StringModel::*};
         match self {
             SolverId::Reference => SolverKind::Reference,
-            SolverId::Rk4 | SolverId::PaperOde => FixedStep,
+            SolverId::Rk4 | SolverId::PaperOde | SolverId::PaperOdeConsistent => FixedStep,
             SolverId::RapierDistance => Engine {
                 string: Distance,
                 precision: F64,

@@ -253,3 +253,58 @@ fn anchor_velocity_and_acceleration_are_derivatives_of_its_position() {
     // O1(0) is the ellipse's lowest point (Y down): (0, b).
     assert_eq!(p.anchor_position(0.0), [0.0, p.b]);
 }
+
+/// max over sample times of |consistent pair - exact| in the accelerations (rad/s^2) at the
+/// state direction `x` scaled by `lambda`.
+fn truncation_error(p: &Params, lambda: f64) -> f64 {
+    let gr = Groups::new(p);
+    let x = [0.3 * lambda, -0.2 * lambda, 0.5 * lambda, -0.4 * lambda];
+    (0..16)
+        .map(|k| {
+            let t = 0.37 * k as f64;
+            let exact = equations::accelerations(p, t, &x);
+            let cut = paper_ode::consistent_accelerations(p, &gr, p.h / p.l, t, &x);
+            (exact[0] - cut[0]).abs().max((exact[1] - cut[1]).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_consistent_pair_truncates_the_exact_equations_at_e_cubed() {
+    // What `paper-ode-consistent` integrates, checked pointwise against the exact equations by
+    // the order at which its acceleration error falls when the state is halved (lambda 0.01 ->
+    // 0.005 -> 0.0025 along one direction, moderate.toml's parameters):
+    // - fixed anchor: sin is kept to third order, so the remainder is O(x^5); measured ratio
+    //   31.998, order 5.000;
+    // - horizontal forcing only: cos is kept to second order, so forcing times its remainder
+    //   is O(x^4); measured ratios 26.3, 23.6 (orders 4.7, 4.6, falling towards 4);
+    // - vertical forcing: O(x^3). The pair is complete through e^3 in the paper's bookkeeping,
+    //   but the cubic of -mu sigma cos tau sin phi maps to +gamma e^4 sigma Phi^3 cos tau / 6,
+    //   one order further, so it is left out; measured ratio 8.108, order 3.02.
+    let orders = |p: &Params| {
+        let e: Vec<f64> = [0.01, 0.005, 0.0025]
+            .iter()
+            .map(|&l| truncation_error(p, l))
+            .collect();
+        eprintln!("a = {}, b = {}: errors {e:?}", p.a, p.b);
+        [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()]
+    };
+    let fixed = orders(&Params {
+        a: 0.0,
+        b: 0.0,
+        ..moderate()
+    });
+    let horizontal = orders(&Params {
+        b: 0.0,
+        ..moderate()
+    });
+    let vertical = orders(&Params {
+        a: 0.0,
+        ..moderate()
+    });
+    eprintln!("orders: fixed {fixed:.3?}, horizontal {horizontal:.3?}, vertical {vertical:.3?}");
+    // 0.05 on an order is a 3.5% ratio: room for the next term at these small states.
+    assert!(fixed.iter().all(|o| (o - 5.0).abs() < 0.05), "{fixed:?}");
+    assert!(horizontal.iter().all(|&o| o > 4.0 - 0.05), "{horizontal:?}");
+    assert!((vertical[1] - 3.0).abs() < 0.05, "{vertical:?}");
+}
