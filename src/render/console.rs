@@ -66,11 +66,14 @@ pub fn run_text(a: &Analysis, dir: &Path) -> String {
             Some(cmp) => row.extend(
                 Quantity::ALL.map(|q| Cell::from(format!("{:.3e}", cmp.error.get(q).max_abs))),
             ),
-            None => row.extend(["(the yardstick)", "", "", ""].map(Cell::from)),
+            None => row.extend(["-"; 4].map(Cell::from)),
         }
         t.row(row);
     }
     s.push_str(&t.text("  "));
-    let _ = writeln!(s, "  (errors: max |solver - reference| in rad and rad/s)");
+    let _ = writeln!(
+        s,
+        "  (errors: max |solver - reference| in rad and rad/s; the reference is the yardstick)"
+    );
     s
 }

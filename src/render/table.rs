@@ -97,8 +97,17 @@ impl Table {
         s
     }
 
-    /// Plain text with columns padded to their widest cell, `indent` before each line.
+    /// Plain text with columns padded to their widest cell, `indent` before each line: text
+    /// columns left-aligned, numeric ones (every cell a number or "-") right-aligned.
     pub fn text(&self, indent: &str) -> String {
+        let numeric: Vec<bool> = (0..self.header.len())
+            .map(|i| {
+                self.rows.iter().all(|r| {
+                    let t = r[i].text.as_str();
+                    t == "-" || t.is_empty() || t.parse::<f64>().is_ok()
+                })
+            })
+            .collect();
         let widths: Vec<usize> = (0..self.header.len())
             .map(|i| {
                 self.rows
@@ -115,10 +124,10 @@ impl Table {
                 .zip(&widths)
                 .enumerate()
                 .map(|(i, (c, &w))| {
-                    if i == 0 {
-                        format!("{c:<w$}")
-                    } else {
+                    if numeric[i] {
                         format!("{c:>w$}")
+                    } else {
+                        format!("{c:<w$}")
                     }
                 })
                 .collect();
