@@ -22,13 +22,16 @@ pub(super) fn run_command(
         .into_iter()
         .map(|s| analysis::prepare(s, selection))
         .collect::<Result<Vec<Prepared>, _>>()?;
+    let invocation = render::Invocation {
+        command: std::env::args().collect(),
+    };
     let total: usize = prepared.iter().map(|p| p.specs.len()).sum();
     let progress = Progress::new(total as u64);
     let mut reports = Vec::new();
     for p in prepared {
         let name = p.scenario.name.clone();
         let a = analysis::execute(p, &mut |id| progress.start(&name, id.as_str()))?;
-        let dir = output::write_scenario(out, &name, &render::scenario_files(&a))?;
+        let dir = output::write_scenario(out, &name, &render::scenario_files(&a, &invocation))?;
         progress.suspend(|| {
             for w in &a.warnings {
                 eprintln!("warning: {name}: {}", w.message);
@@ -50,8 +53,8 @@ pub(super) fn run_command(
                         serde_json::from_slice(&render::summary::render(a))
                             .expect("the summary is JSON");
                     summary["out"] = json!(dir);
-                    summary["timing"] = serde_json::from_slice(&render::summary::timing(a))
-                        .expect("the timing is JSON");
+                    summary["run"] = serde_json::from_slice(&render::summary::run(a, &invocation))
+                        .expect("run.json is JSON");
                     summary
                 })
                 .collect();

@@ -16,19 +16,28 @@ pub mod tables;
 
 use crate::analysis::Analysis;
 
-/// The name of the per-folder file that holds wall-clock times. Everything else in a
-/// scenario's folder is a function of the inputs alone (so the committed reports regenerate
-/// byte for byte); this file is not, and `.gitignore` keeps it out of the repository.
-pub const TIMING_FILE: &str = "timing.json";
+/// The name of the per-folder file that holds what belongs to one invocation rather than to
+/// the scenario: the path it was read from, the command line, the version, the wall-clock
+/// times. Everything else in a scenario's folder is a function of the scenario's content alone
+/// (so the committed reports regenerate byte for byte, whatever path or build made them);
+/// this file is not, and `.gitignore` keeps it out of the repository.
+pub const RUN_FILE: &str = "run.json";
+
+/// What belongs to one invocation, for [`RUN_FILE`].
+#[derive(Clone, Debug, Default)]
+pub struct Invocation {
+    /// The command line, program name first.
+    pub command: Vec<String>,
+}
 
 /// The files of one scenario's output folder, name and contents.
-pub fn scenario_files(analysis: &Analysis) -> Vec<(String, Vec<u8>)> {
+pub fn scenario_files(analysis: &Analysis, invocation: &Invocation) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = analysis
         .runs()
         .map(|r| (format!("{}.csv", r.id()), csv::render(&r.trajectory)))
         .collect();
     files.push(("summary.json".into(), summary::render(analysis)));
-    files.push((TIMING_FILE.into(), summary::timing(analysis)));
+    files.push((RUN_FILE.into(), summary::run(analysis, invocation)));
     files.extend(report::render(analysis));
     files
 }

@@ -1,11 +1,12 @@
 //! summary.json: the scenario's inputs, derived groups, initial state (with the periodic
 //! orbit's Floquet multipliers), warnings, the evaluated checks, and per solver its settings,
 //! cost (steps, right-hand-side evaluations), diagnostics' summaries and its max-abs, RMS and
-//! relative difference against the reference. Wall times are not in it (they are not a
-//! function of the inputs): [`timing`] writes them to their own file.
+//! relative difference against the reference. It depends on the scenario's content alone:
+//! wall times, the scenario's path and the command line go to `run.json` ([`run`]).
 
 use serde::Serialize;
 
+use super::Invocation;
 use crate::analysis::{Analysis, CheckResult, DiagnosticSummary, ErrorMetrics, Warning};
 use crate::model::{Groups, State};
 use crate::periodic::PeriodicOrbit;
@@ -100,9 +101,10 @@ pub fn render(a: &Analysis) -> Vec<u8> {
     json(&summary)
 }
 
-/// timing.json: each solver's wall-clock time, s. Kept apart from summary.json because it
+/// run.json: what belongs to this invocation: the scenario's source, the command line, the
+/// version, and each solver's wall-clock time (s). Kept apart from summary.json because it
 /// changes from run to run while nothing of the physics does.
-pub fn timing(a: &Analysis) -> Vec<u8> {
+pub fn run(a: &Analysis, invocation: &Invocation) -> Vec<u8> {
     #[derive(Serialize)]
     struct Row {
         id: SolverId,
@@ -115,7 +117,13 @@ pub fn timing(a: &Analysis) -> Vec<u8> {
             wall_s: r.trajectory.cost.wall_s,
         })
         .collect();
-    json(&serde_json::json!({ "scenario": a.scenario.name, "solvers": rows }))
+    json(&serde_json::json!({
+        "scenario": a.scenario.name,
+        "source": a.scenario.source,
+        "command": invocation.command,
+        "solidpend_version": env!("CARGO_PKG_VERSION"),
+        "solvers": rows,
+    }))
 }
 
 fn json(v: &impl Serialize) -> Vec<u8> {

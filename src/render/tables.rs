@@ -59,7 +59,7 @@ pub fn errors(a: &Analysis) -> Table {
 }
 
 /// Per solver: steps and right-hand-side evaluations (wall times are not a function of the
-/// inputs, so they stay out of the reports; see `render::TIMING_FILE`).
+/// inputs, so they stay out of the reports; see `render::RUN_FILE`).
 pub fn cost(a: &Analysis) -> Table {
     let mut t = Table::new(&["solver", "steps", "rhs evaluations"]);
     for r in a.runs() {

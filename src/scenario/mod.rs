@@ -34,7 +34,10 @@ pub struct Scenario {
     /// `[A-Za-z0-9_-]+`; names the output folder.
     pub name: String,
     pub description: Option<String>,
-    /// Where the scenario came from (a path, or the embedded default's label).
+    /// Where the scenario came from (a path, or the embedded default's label). Not part of
+    /// the serialized scenario: a report depends on what a scenario says, not on the path it
+    /// was read from (the path goes to `run.json`).
+    #[serde(skip)]
     pub source: String,
     pub params: Params,
     #[serde(skip)]

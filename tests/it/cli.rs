@@ -89,15 +89,22 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
         max_dtheta
     );
     assert_eq!(solvers[1]["steps"].as_u64(), Some(30_000));
-    // Wall times are not a function of the inputs: they live in timing.json, not here.
+    // Wall times are not a function of the inputs: they live in run.json, not here.
     assert!(
         !String::from_utf8(std::fs::read(folder.join("summary.json")).unwrap())
             .unwrap()
             .contains("wall")
     );
-    let timing: Value =
-        serde_json::from_slice(&std::fs::read(folder.join("timing.json")).unwrap()).unwrap();
-    assert!(timing["solvers"][1]["wall_s"].as_f64().unwrap() > 0.0);
+    let run: Value =
+        serde_json::from_slice(&std::fs::read(folder.join("run.json")).unwrap()).unwrap();
+    assert!(run["solvers"][1]["wall_s"].as_f64().unwrap() > 0.0);
+    assert!(
+        run["source"]
+            .as_str()
+            .unwrap()
+            .ends_with("plate-shape.toml")
+    );
+    assert_eq!(run["command"][1], "run");
     assert_eq!(summary["scenario"]["body"]["given"], "shape");
     // eps = h/l = 0.5/0.5 with h from parry's centre of mass: 1 up to rounding.
     assert!((summary["groups"]["eps"].as_f64().unwrap() - 1.0).abs() < 1e-12);
@@ -118,11 +125,11 @@ fn slow_the_embedded_default_runs_from_any_directory() {
         .assert()
         .success();
     let out: Value = serde_json::from_slice(&assert.get_output().stdout).unwrap();
-    // stdout is the summary.json of each scenario, plus where it went and its timing.
+    // stdout is the summary.json of each scenario, plus where it went and its run.json.
     assert_eq!(out[0]["scenario"]["name"], "paper-h200");
     assert_eq!(out[0]["initial"]["periodic_orbit"]["stability"], "stable");
     assert!(out[0]["out"].as_str().unwrap().ends_with("paper-h200"));
-    assert!(out[0]["timing"]["solvers"][0]["wall_s"].as_f64().unwrap() > 0.0);
+    assert!(out[0]["run"]["solvers"][0]["wall_s"].as_f64().unwrap() > 0.0);
     for solver in ["reference", "rk4", "paper-ode"] {
         assert!(
             dir.path()

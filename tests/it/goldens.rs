@@ -1,7 +1,7 @@
 //! The committed reports are goldens: regenerating them changes no byte, so a diff under
 //! `reports/` always means the physics (or the rendering) changed. Each shipped paper
 //! scenario is analysed afresh and every file it renders is compared with the committed one;
-//! the committed folder must hold exactly the rendered files (less the CSVs and timing.json,
+//! the committed folder must hold exactly the rendered files (less the CSVs and run.json,
 //! which `.gitignore` keeps out).
 //!
 //! Bytes must match. Only where they do not is the text compared token by token, numbers to
@@ -11,9 +11,9 @@
 use std::path::Path;
 
 use solidpend::analysis;
-use solidpend::render::{self, TIMING_FILE};
+use solidpend::render::{self, Invocation, RUN_FILE};
 
-use solidpend::scenario::Scenario;
+use crate::helpers::shipped;
 
 /// The scenarios whose reports are committed (reports/README.md gives the command).
 pub const SHIPPED_REPORTS: [&str; 4] = ["paper-h50", "paper-h200", "paper-h400", "paper-flywheel"];
@@ -22,7 +22,7 @@ pub const SHIPPED_REPORTS: [&str; 4] = ["paper-h50", "paper-h200", "paper-h400",
 const NUMBER_RTOL: f64 = 1e-9;
 
 fn committed(name: &str) -> bool {
-    !name.ends_with(".csv") && name != TIMING_FILE
+    !name.ends_with(".csv") && name != RUN_FILE
 }
 
 /// Splits text into numbers and the text between them.
@@ -80,11 +80,9 @@ fn difference(golden: &str, fresh: &str) -> Option<String> {
 fn slow_committed_reports_regenerate_byte_for_byte() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports");
     for name in SHIPPED_REPORTS {
-        // Loaded by the repository-relative path the regeneration command gives (cargo runs
-        // integration tests from the package root), because a report records its source.
-        let scenario = Scenario::load(Path::new(&format!("scenarios/{name}.toml"))).unwrap();
-        let a = analysis::execute(analysis::prepare(scenario, None).unwrap(), &mut |_| {}).unwrap();
-        let files: Vec<(String, Vec<u8>)> = render::scenario_files(&a)
+        let a = analysis::execute(analysis::prepare(shipped(name), None).unwrap(), &mut |_| {})
+            .unwrap();
+        let files: Vec<(String, Vec<u8>)> = render::scenario_files(&a, &Invocation::default())
             .into_iter()
             .filter(|(f, _)| committed(f))
             .collect();
