@@ -13,6 +13,7 @@ mod helpers;
 mod layering;
 mod model;
 mod periodic;
+mod registry;
 mod report;
 mod series;
 mod validation;

@@ -36,24 +36,10 @@ fn harmonics(variant: SeriesVariant, order: u8, p: &Params, gr: &Groups) -> Harm
     solidpend::series::harmonics(SeriesSpec { variant, order }, p, gr)
 }
 
-/// max |series - exact| for small-forcing at `order`.
-fn series_error_at(p: &Params, order: u8) -> f64 {
+/// max |series - exact| over theta and phi along one period (small-forcing at `order`).
+fn series_error(p: &Params, variant: SeriesVariant, order: u8) -> f64 {
     let gr = Groups::new(p);
-    let h = harmonics(SeriesVariant::SmallForcing, order, p, &gr);
-    let (t, x) = exact_orbit(p, 64);
-    t.iter()
-        .zip(&x)
-        .map(|(&t, x)| {
-            let s = h.state(p.omega, t);
-            (s[0] - x[0]).abs().max((s[1] - x[1]).abs())
-        })
-        .fold(0.0, f64::max)
-}
-
-/// max |series - exact| over theta and phi along one period.
-fn series_error(p: &Params, variant: SeriesVariant) -> f64 {
-    let gr = Groups::new(p);
-    let h = harmonics(variant, 3, p, &gr);
+    let h = harmonics(variant, order, p, &gr);
     let (t, x) = exact_orbit(p, 64);
     t.iter()
         .zip(&x)
@@ -232,7 +218,7 @@ fn small_forcing_error_falls_by_4_8_16_when_the_forcing_halves() {
                     let mut p = paper(h);
                     p.a *= lam;
                     p.b *= lam;
-                    series_error_at(&p, order)
+                    series_error(&p, SeriesVariant::SmallForcing, order)
                 })
                 .collect();
             for w in errors.windows(2) {
@@ -284,7 +270,7 @@ fn printed_series_agrees_with_the_paper_ode_at_slope_minus_one() {
     // ... while the same printed series is O(1) off the physics (docs/series.md: Phi too small by
     // about eps^2): its error against the exact orbit exceeds the whole response.
     let p = paper(200.0);
-    assert!(series_error(&p, SeriesVariant::Printed) > 1e-2);
+    assert!(series_error(&p, SeriesVariant::Printed, 3) > 1e-2);
 }
 
 #[test]
@@ -328,7 +314,7 @@ fn corrected_series_solves_the_consistent_pair_faster_than_eps_cubed() {
     // rods (mu = 0.75): measured 1.0e-3 rad off the exact orbit at h = 200 (20% of the
     // response), where small-forcing order 3 is within 2e-8.
     let p = paper(200.0);
-    let corrected = series_error(&p, SeriesVariant::Corrected);
+    let corrected = series_error(&p, SeriesVariant::Corrected, 3);
     assert!(corrected > 1e-4 && corrected < 5e-3, "{corrected}");
 }
 

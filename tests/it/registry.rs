@@ -1,0 +1,80 @@
+//! The solver registry is consistent with itself: every id's text round-trips through
+//! `Display`, `FromStr` and serde; every engine (string, precision) pair and every series
+//! variant has exactly one id; and the `[solvers]` keys a scenario accepts are the registry's
+//! fixed-step ids plus the three family tables.
+
+use std::str::FromStr;
+
+use solidpend::scenario::Scenario;
+use solidpend::spec::{Precision, SeriesVariant, SolverId, SolverKind, StringModel};
+use strum::IntoEnumIterator;
+
+#[test]
+fn every_id_round_trips_through_display_fromstr_and_serde() {
+    for id in SolverId::all() {
+        let text = id.to_string();
+        assert_eq!(text, id.as_str());
+        assert_eq!(SolverId::from_str(&text).unwrap(), id);
+        assert_eq!(serde_json::to_value(id).unwrap(), text);
+        assert_eq!(
+            serde_json::from_value::<SolverId>(text.clone().into()).unwrap(),
+            id
+        );
+    }
+    assert_eq!(SolverId::all().next(), Some(SolverId::Reference));
+    assert!(SolverId::from_str("rk5").is_err());
+}
+
+#[test]
+fn every_engine_and_series_kind_has_exactly_one_id() {
+    for string in StringModel::iter() {
+        for precision in Precision::iter() {
+            let kind = SolverKind::Engine { string, precision };
+            let ids: Vec<_> = SolverId::all().filter(|id| id.kind() == kind).collect();
+            assert_eq!(ids.len(), 1, "{kind:?}: {ids:?}");
+            assert_eq!(SolverId::engine(string, precision), ids[0]);
+            // f32 is part of the id; f64 is the default and unmarked.
+            assert_eq!(
+                ids[0].as_str().ends_with("-f32"),
+                precision == Precision::F32
+            );
+            assert!(ids[0].as_str().starts_with(&format!("rapier-{string}")));
+        }
+    }
+    for variant in SeriesVariant::iter() {
+        let id = SolverId::series(variant);
+        assert_eq!(id.kind(), SolverKind::Series(variant));
+        assert_eq!(id.as_str(), format!("series-{variant}"));
+    }
+}
+
+#[test]
+fn every_fixed_step_id_is_a_solvers_key() {
+    let base = |solvers: &str| {
+        format!(
+            "[string]\nlength = 1.0\n[body]\nmass = 1.0\ninertia = 1.0\ncom_distance = 1.0\n\
+             [anchor]\na = 0.1\nb = 0.1\nomega = 1.0\n[time]\nduration = 1.0\nsample = 0.1\n\
+             [solvers]\n{solvers}\n"
+        )
+    };
+    for id in SolverId::all().filter(|id| id.kind() == SolverKind::FixedStep) {
+        let sc = Scenario::parse(
+            &base(&format!("{id} = {{ dt = 1e-2 }}")),
+            "t.toml",
+            Some("t"),
+        )
+        .unwrap_or_else(|e| panic!("{id}: {e}"));
+        assert!(sc.find_solver(id).is_some(), "{id}");
+    }
+    let e = Scenario::parse(
+        &base("rapier-distance = { dt = 1e-2 }"),
+        "t.toml",
+        Some("t"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("unknown field `rapier-distance`") && e.contains("`rk4`, `paper-ode`"),
+        "{e}"
+    );
+}
