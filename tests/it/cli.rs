@@ -207,7 +207,15 @@ fn engine_csv_carries_drift_and_the_rope_its_slack_flag() {
     let (header, _) = read_csv(&folder.join("rapier-distance.csv"));
     assert_eq!(
         header,
-        ["t", "theta", "phi", "theta_dot", "phi_dot", "drift"]
+        [
+            "t",
+            "theta",
+            "phi",
+            "theta_dot",
+            "phi_dot",
+            "tension",
+            "drift"
+        ]
     );
     let (header, rows) = read_csv(&folder.join("rapier-rope.csv"));
     assert_eq!(
@@ -218,11 +226,12 @@ fn engine_csv_carries_drift_and_the_rope_its_slack_flag() {
             "phi",
             "theta_dot",
             "phi_dot",
+            "tension",
             "drift",
             "slack"
         ]
     );
-    assert!(rows.iter().all(|r| r[6] == 0.0 || r[6] == 1.0));
+    assert!(rows.iter().all(|r| r[7] == 0.0 || r[7] == 1.0));
     assert!(!folder.join("rk4.csv").exists());
 }
 

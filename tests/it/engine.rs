@@ -1,7 +1,8 @@
 //! The rapier2d engine against the reference: first-order convergence of each string
 //! formulation, the f32 error floor, the distance joint's second-order drift and the
 //! multibody's exact length, energy with a fixed anchor, the rope going slack when the exact
-//! model's tension turns negative, and rapier's own mass properties for a shape.
+//! model's tension turns negative, rapier's own mass properties for a shape, rates read at the
+//! same instant as the angles, the engine's own tension, and whole turns counted.
 
 use solidpend::analysis;
 use solidpend::analysis::metrics;
@@ -9,7 +10,7 @@ use solidpend::model::diagnostics;
 use solidpend::scenario::Scenario;
 use solidpend::solvers::{self, Problem, Trajectory};
 use solidpend::spec::{
-    EngineConfig, Precision, SolverId, SolverSpec, StringModel, TimeGrid, Tolerances,
+    EngineConfig, Precision, Quantity, SolverId, SolverSpec, StringModel, TimeGrid, Tolerances,
 };
 
 use crate::helpers::shipped;
@@ -188,7 +189,7 @@ fn slow_f32_stops_improving_below_a_millisecond() {
 }
 
 #[test]
-fn slow_energy_with_a_fixed_anchor_has_the_engines_first_order_error() {
+fn slow_energy_with_a_fixed_anchor_converges_at_each_formulations_order() {
     // With a = b = 0 the energy is conserved; the engine's energy error must shrink in
     // proportion to dt. Measured relative drifts over 60 s at dt = 2e-3, 1e-3, 5e-4: distance
     // 8.4e-5, 4.2e-5, 2.1e-5; rope 9.7e-3, 5.6e-3, 3.0e-3; multibody 7.8e-4, 3.9e-4, 2.0e-4.
@@ -217,10 +218,17 @@ fn slow_energy_with_a_fixed_anchor_has_the_engines_first_order_error() {
             sci(&drifts),
             orders(&drifts)
         );
+        // Measured: the distance joint's energy error is second order (5.68e-6, 1.38e-6,
+        // 3.41e-7: orders 2.04, 2.02) now that its rates are read at the sample instant (read
+        // from the lagging velocities it looked first order, 8.4e-5 to 2.1e-5); the multibody
+        // (0.98, 0.99) and the rope (0.78, 0.88) are first order.
+        let expected = match string {
+            StringModel::Distance => 1.8..2.3,
+            _ => 0.7..1.2,
+        };
         for order in orders(&drifts) {
-            // First order; the rope's measured orders are 0.79 and 0.88.
             assert!(
-                (0.7..1.2).contains(&order),
+                expected.contains(&order),
                 "{string:?}: energy error order {order}"
             );
         }
@@ -336,5 +344,132 @@ fn the_engine_reads_back_its_initial_state() {
                 );
             }
         }
+    }
+}
+
+/// The shipped scenario `name` analysed with every solver it configures.
+fn analysed(name: &str) -> analysis::Analysis {
+    analysis::execute(analysis::prepare(shipped(name), None).unwrap(), &mut |_| {}).unwrap()
+}
+
+fn engine_ids() -> impl Iterator<Item = SolverId> {
+    SolverId::all().filter(|id| matches!(id.kind(), solidpend::spec::SolverKind::Engine { .. }))
+}
+
+#[test]
+fn engine_rates_are_read_at_the_same_instant_as_its_angles() {
+    // The rates are the central difference of the step-unwrapped angles around each sample, so
+    // their error follows the angles' error at the fastest mode's frequency: rate error
+    // <= angle error x omega_fast. Measured ratios (max over theta/phi of each): paper-h200
+    // 0.216 (distance, rope), 0.540 (multibody); moderate 0.288, 0.286, 0.148. Read from the
+    // raw velocities the ratio was 227 on paper-h200 (theta_dot 3.10e-5 rad/s).
+    for name in ["paper-h200", "moderate"] {
+        let a = analysed(name);
+        let omega_fast = a.scenario.groups.nu_fast * a.scenario.params.omega;
+        for id in engine_ids() {
+            let Some(c) = a.find(id) else { continue };
+            let e = &c.error;
+            let angle = e
+                .get(Quantity::Theta)
+                .max_abs
+                .max(e.get(Quantity::Phi).max_abs);
+            let rate = e
+                .get(Quantity::ThetaDot)
+                .max_abs
+                .max(e.get(Quantity::PhiDot).max_abs);
+            eprintln!(
+                "{name} {id}: angle error {angle:.3e} rad, rate error {rate:.3e} rad/s, \
+                 angle x omega_fast {:.3e}",
+                angle * omega_fast
+            );
+            assert!(rate <= angle * omega_fast, "{name} {id}");
+        }
+    }
+    // The issue's bound at the default settings (measured 2.96e-8 rad/s).
+    let a = analysed("paper-h200");
+    let e = a.find(SolverId::RapierDistance).unwrap().error;
+    assert!(e.get(Quantity::ThetaDot).max_abs <= 1e-6);
+}
+
+#[test]
+fn the_engine_tension_is_the_models_while_the_string_is_taut() {
+    // The engine's own tension, from its joint's impulse over the steps around each sample,
+    // against the exact model's tension at the reference's state. Measured max |difference|:
+    // paper-h200 6.9e-4 N of a 100 N tension (distance and rope), moderate 1.5e-3 N (distance)
+    // and 2.5e-3 N (rope) of 22.6 N. The bounds are 3x those. rapier's own written-back
+    // impulse (the last substep's) missed the anchor's acceleration: 1.96 N off on paper-h200.
+    for (name, bound) in [("paper-h200", 2e-3), ("moderate", 8e-3)] {
+        let a = analysed(name);
+        let model = a.reference.trajectory.diagnostics.tension.as_ref().unwrap();
+        for id in [SolverId::RapierDistance, SolverId::RapierRope] {
+            let t = &a.find(id).unwrap().run.trajectory;
+            let engine = t
+                .diagnostics
+                .tension
+                .as_ref()
+                .expect("the engine writes its tension");
+            let worst = engine
+                .iter()
+                .zip(model)
+                .fold(0.0_f64, |m, (e, r)| m.max((e - r).abs()));
+            eprintln!("{name} {id}: max |T_engine - T_model| = {worst:.3e} N");
+            assert!(worst <= bound, "{name} {id}: {worst:e}");
+        }
+        // The multibody has no joint impulse to read.
+        let mb = a.find(SolverId::RapierMultibody).unwrap();
+        assert!(mb.run.trajectory.diagnostics.tension.is_none());
+    }
+}
+
+#[test]
+fn the_engine_tension_at_rest_is_m_g() {
+    // A fixed anchor and a body at rest: T = m g exactly, at any number of substeps (the
+    // momentum balance over a step cannot depend on how the step is divided).
+    let mut sc = shipped("fixed-anchor");
+    sc.initial = solidpend::scenario::Initial::State { state: [0.0; 4] };
+    for substeps in [1, 4, 16] {
+        for string in [StringModel::Distance, StringModel::Rope] {
+            let spec = SolverSpec::Engine(EngineConfig {
+                dt_s: 1e-3,
+                substeps,
+                string,
+                precision: Precision::F64,
+            });
+            let t = &runs(&sc, 1.0, 0.05, &[spec])[0];
+            let mg = sc.params.m * sc.params.g;
+            for v in t.diagnostics.tension.as_ref().unwrap() {
+                // Measured: m g to 1e-15 relative at every sample but one start-up sample of
+                // the distance joint at one substep, 1.0e-6 relative (its stiff motor settling
+                // in the first steps).
+                assert!(
+                    (v - mg).abs() <= 2e-6 * mg,
+                    "{string} x{substeps}: {v} vs {mg}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn engine_angles_count_whole_turns_of_a_whirling_string() {
+    // whirling-string.toml turns the string 12.7 times in 2 s. Unwrapped step by step, the
+    // engine's angles stay with the reference's through every turn: measured max errors
+    // 1.85e-3 (distance), 2.45e-2 (rope), 1.14e-3 rad (multibody); the bound is a tenth of a
+    // radian, where a counting error would be 2 pi.
+    let a = analysed("whirling-string");
+    let turns = a.amplitudes[0] / std::f64::consts::TAU;
+    assert!(turns > 12.0, "the string whirls {turns} turns");
+    for id in [
+        SolverId::RapierDistance,
+        SolverId::RapierRope,
+        SolverId::RapierMultibody,
+    ] {
+        let e = a.find(id).unwrap().error;
+        let angle = e
+            .get(Quantity::Theta)
+            .max_abs
+            .max(e.get(Quantity::Phi).max_abs);
+        eprintln!("whirling-string {id}: max angle error {angle:.3e} rad over {turns:.1} turns");
+        assert!(angle < 0.1, "{id}: {angle}");
     }
 }

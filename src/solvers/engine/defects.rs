@@ -63,7 +63,8 @@ fn multibody_free_period(p: &Params, kinematic_root: bool) -> f64 {
     for k in 0..20_000 {
         let t = (k + 1) as f64 * DT;
         step(&mut rig, p, t - DT, t);
-        let (x, _) = read(&rig, p, t, last[1]);
+        let o = observe(&rig, p, t, [last[0], last[1]]);
+        let x = [o.angles[0], o.angles[1], o.rates[0], o.rates[1]];
         if last[0] < 0.0 && x[0] >= 0.0 {
             crossings.push(t);
         }
@@ -183,6 +184,7 @@ fn prescribed_anchor_errors(seconds: f64) -> (f64, f64) {
         anchor: root,
         body,
         joint: None,
+        string: StringModel::Multibody,
         anchor_frame: false,
     };
     let samples = (seconds / 0.05).round() as usize;
@@ -202,7 +204,7 @@ fn prescribed_anchor_errors(seconds: f64) -> (f64, f64) {
         grid,
     };
     let reference = crate::solvers::run(&spec, &problem).unwrap();
-    let (mut stray, mut worst, mut last_phi) = (0.0_f64, 0.0_f64, x0[1]);
+    let (mut stray, mut worst, mut last_angles) = (0.0_f64, 0.0_f64, [x0[0], x0[1]]);
     for k in 0..samples * 50 {
         let (a, b) = (
             anchor_at(&p, k as f64 * DT),
@@ -217,8 +219,8 @@ fn prescribed_anchor_errors(seconds: f64) -> (f64, f64) {
         let at = rig.world.bodies[anchor].translation();
         stray = stray.max((at.x as f64 - b[0]).hypot(at.y as f64 - b[1]));
         if (k + 1) % 50 == 0 {
-            let (x, _) = read(&rig, &p, (k + 1) as f64 * DT, last_phi);
-            last_phi = x[1];
+            let x = observe(&rig, &p, (k + 1) as f64 * DT, last_angles).angles;
+            last_angles = x;
             let r0 = reference.states[(k + 1) / 50];
             worst = worst.max((x[0] - r0[0]).abs()).max((x[1] - r0[1]).abs());
         }
@@ -238,4 +240,105 @@ fn prescribed_kinematic_anchor_joints_move_the_anchor_but_not_the_pendulum() {
         worst > 0.05,
         "angle error {worst}: prescribed kinematic joints may work now"
     );
+}
+
+/// The 1-D rig of `examples/rapier_rope_release.rs`: a unit mass on a rope of length 1 m
+/// straight below a kinematic anchor at y = -b cos wt, with b w^2 = 16.85 > g. Returns the
+/// first time the rope's limit impulse reads zero and, over the taut phase from the second step
+/// to 0.3 s, the largest |written-back impulse / substep - m (g + b w^2 cos wt)| (N).
+fn vertical_rope(dt: f64, substeps: usize) -> (f64, f64) {
+    let (g, b, w, l) = (9.81, 0.6, 5.3, 1.0);
+    let anchor = |t: f64| v(0.0, -b * (w * t).cos());
+    let mut world = world(
+        &Params {
+            g,
+            l,
+            h: 1.0,
+            m: 1.0,
+            j: 1.0,
+            a: 0.0,
+            b,
+            omega: w,
+        },
+        dt,
+        substeps,
+    );
+    let top = world.insert_body(
+        RigidBodyBuilder::kinematic_position_based()
+            .translation(anchor(0.0))
+            .can_sleep(false),
+    );
+    let body = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(anchor(0.0) - v(0.0, l))
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 1.0))
+            .can_sleep(false),
+    );
+    let rope = world.insert_impulse_joint(
+        top,
+        body,
+        RopeJointBuilder::new(r(l)).contacts_enabled(false).build(),
+    );
+    let (mut released, mut worst) = (f64::NAN, 0.0_f64);
+    for k in 1..=(0.5 / dt).round() as usize {
+        let t = k as f64 * dt;
+        world.bodies[top].set_next_kinematic_position(Pose::from_translation(anchor(t)));
+        world.step();
+        let impulse = world.impulse_joints.get(rope).unwrap().data.limits[JointAxis::LinX as usize]
+            .impulse as f64;
+        if released.is_nan() && impulse <= 0.0 {
+            released = t;
+        }
+        // The first step starts the anchor from rest, so its impulse is no tension reading.
+        if k > 1 && t < 0.3 {
+            let exact = g + b * w * w * (w * t).cos();
+            worst = worst.max((impulse * substeps as f64 / dt - exact).abs());
+        }
+    }
+    (released, worst)
+}
+
+#[test]
+fn a_rope_under_a_kinematic_anchor_lets_go_early_when_a_step_has_substeps() {
+    // A kinematic body's velocity is its step's chord, the same in every substep, so the change
+    // of anchor velocity lands in a step's first substep; when the anchor accelerates downward
+    // the rope would have to push there, and it slackens before its tension is due to turn
+    // negative at t* = acos(-g / (b w^2)) / w = 0.41359 s. Measured: 1 substep at dt = 1 ms
+    // lets go at 0.41500 (1.4 ms late) and at 0.25 ms at 0.41400; 4 substeps at 1 ms let go
+    // at 0.36800, 45.6 ms early (f32: 0.37000). The same substep length with the anchor
+    // updated once per substep lets go on time: the cause is the per-step anchor.
+    let exact = (-9.81_f64 / (0.6 * 5.3 * 5.3)).acos() / 5.3;
+    let (one, _) = vertical_rope(1e-3, 1);
+    let (fine, _) = vertical_rope(2.5e-4, 1);
+    let (four, _) = vertical_rope(1e-3, 4);
+    eprintln!(
+        "t* {exact:.5}: 1 substep {one:.5}, 1 substep at dt/4 {fine:.5}, 4 substeps {four:.5}"
+    );
+    assert!((one - exact).abs() <= 2e-3);
+    // In f32 the single substep at dt/4 lets go at 0.39725 s: the impulse near zero is below
+    // f32's resolution there, so the on-time release is asserted in f64 only.
+    if std::mem::size_of::<Real>() == 8 {
+        assert!((fine - exact).abs() <= 1e-3);
+    }
+    assert!(
+        exact - four >= 0.03,
+        "4 substeps let go at {four}, t* = {exact}"
+    );
+}
+
+#[test]
+fn the_written_back_joint_impulse_is_the_last_substeps() {
+    // rapier writes back each joint's impulse of the last substep only. Over a taut phase with
+    // a vertically accelerating kinematic anchor that impulse, over the substep, misses the
+    // anchor's acceleration, which the first substep takes up: measured max deviation from
+    // m (g + b w^2 cos wt) 16.85 N = m b w^2 at 4 substeps, 0.089 N at 1 substep (f32: 17.8
+    // and 0.167 N). This is why
+    // the adapter reads the tension from the body's momentum over the step instead.
+    let (_, one) = vertical_rope(1e-3, 1);
+    let (_, four) = vertical_rope(1e-3, 4);
+    eprintln!(
+        "last-substep impulse / substep vs the tension: 1 substep {one:.3} N, 4 substeps {four:.3} N"
+    );
+    assert!(four >= 0.9 * 0.6 * 5.3 * 5.3, "{four}");
+    assert!(one <= 0.1 * four, "{one}");
 }
