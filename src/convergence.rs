@@ -1,60 +1,32 @@
-//! Convergence studies: rerun a fixed-step solver at dt, dt/2, ... against the reference and
-//! report the error and observed order per level, plus the same levels of rk4 and every
-//! engine formulation the scenario configures for a work-precision comparison. A study is
-//! many runs of the analysis' solvers; `render::convergence` draws it.
+//! The `solidpend convergence` study: one fixed-step solver over N levels of dt (the same
+//! study the analysis makes inside a run, `analysis::convergence`, with as many levels as
+//! asked), plus the same levels of rk4 and every engine formulation the scenario configures
+//! for a work-precision comparison. `render::convergence` draws it.
 
 use std::fmt::Write as _;
 
+use serde::Serialize;
+
+use crate::analysis::convergence::{self, Convergence};
 use crate::analysis::{Prepared, metrics};
 use crate::error::{InputError, SolveError};
-use crate::solvers::{self, Trajectory};
+use crate::solvers;
 use crate::spec::{SolverId, SolverKind, SolverSpec};
 
-/// One refinement level.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Level {
-    pub dt_s: f64,
-    /// max over theta and phi of max |solver - reference| (rad).
-    pub error: f64,
-    /// log2 of the error ratio to the previous level.
-    pub order: Option<f64>,
-    pub wall_s: f64,
-}
+/// The levels a study may take: at least three for a self-convergence order; each doubles the
+/// cost, and a single solver may take more than a whole scenario's `[convergence]` (<= 6).
+pub const STUDY_LEVELS: std::ops::RangeInclusive<u32> = 3..=12;
 
 /// A finished study.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Study {
     pub scenario: String,
     pub solver: SolverId,
-    pub levels: Vec<Level>,
-    /// (solver id, levels) for the work-precision plot.
-    pub work: Vec<(SolverId, Vec<Level>)>,
-}
-
-fn refine(
-    prepared: &Prepared,
-    reference: &Trajectory,
-    spec: &SolverSpec,
-    levels: u32,
-) -> Result<Vec<Level>, SolveError> {
-    let problem = prepared.problem();
-    let dt0 = spec.dt_s().expect("refine takes fixed-step solvers");
-    let amplitudes = metrics::amplitudes(&reference.states);
-    let mut out: Vec<Level> = Vec::new();
-    for k in 0..levels {
-        let dt = dt0 / 2f64.powi(k as i32);
-        let spec = spec.with_dt(dt).expect("fixed-step");
-        let t = solvers::run(&spec, &problem)?;
-        let error = metrics::against(&reference.states, &t.states, &amplitudes).angle_error();
-        let order = out.last().map(|l| (l.error / error).log2());
-        out.push(Level {
-            dt_s: dt,
-            error,
-            order,
-            wall_s: t.cost.wall_s,
-        });
-    }
-    Ok(out)
+    #[serde(flatten)]
+    pub convergence: Convergence,
+    /// (solver id, its study) for the work-precision plot: rk4 and every engine formulation.
+    #[serde(skip)]
+    pub work: Vec<(SolverId, Convergence)>,
 }
 
 /// Why a study could not be made: a bad request (exit 2) or a solver that failed (exit 1).
@@ -81,31 +53,50 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
         }
         .into());
     }
-    if !(2..=12).contains(&levels) {
+    if !STUDY_LEVELS.contains(&levels) {
         return Err(InputError::Argument {
-            message: format!("--levels: {levels} must be from 2 to 12"),
+            message: format!(
+                "--levels: {levels} must be from {} to {}",
+                STUDY_LEVELS.start(),
+                STUDY_LEVELS.end()
+            ),
         }
         .into());
     }
-    let reference = solvers::run(&sc.solvers[0], &prepared.problem())?;
-    let main = refine(prepared, &reference, spec, levels)?;
+    let problem = prepared.problem();
+    let reference = solvers::run(&sc.solvers[0], &problem)?;
+    let amplitudes = metrics::amplitudes(&reference.states);
+    let yardstick = convergence::yardstick(&problem, &sc.solvers[0], &reference.states)?;
+    let one = |spec: &SolverSpec| -> Result<Convergence, SolveError> {
+        let base = solvers::run(spec, &problem)?;
+        convergence::study(
+            &problem,
+            &reference.states,
+            &amplitudes,
+            yardstick,
+            spec,
+            &base,
+            levels,
+        )
+    };
+    let main = one(spec)?;
     let work = sc
         .solvers
         .iter()
         .filter(|s| s.id() == SolverId::Rk4 || matches!(s.id().kind(), SolverKind::Engine { .. }))
         .map(|s| {
-            let levels = if s.id() == solver {
+            let c = if s.id() == solver {
                 main.clone()
             } else {
-                refine(prepared, &reference, s, levels)?
+                one(s)?
             };
-            Ok((s.id(), levels))
+            Ok((s.id(), c))
         })
         .collect::<Result<_, SolveError>>()?;
     Ok(Study {
         scenario: sc.name.clone(),
         solver,
-        levels: main,
+        convergence: main,
         work,
     })
 }
@@ -122,7 +113,7 @@ impl Study {
             "{:>12} {:>12} {:>8} {:>10}",
             "dt [s]", "error [rad]", "order", "wall [s]"
         );
-        for l in &self.levels {
+        for l in &self.convergence.levels {
             let order = l.order.map_or("-".to_string(), |o| format!("{o:.3}"));
             let _ = writeln!(
                 s,

@@ -7,6 +7,7 @@
 //! none of them recomputes a metric.
 
 pub mod checks;
+pub mod convergence;
 pub mod metrics;
 pub mod warnings;
 
@@ -20,6 +21,7 @@ use crate::solvers::{self, Problem, Trajectory};
 use crate::spec::{SolverId, SolverSpec};
 
 pub use checks::{CheckResult, CheckStatus};
+pub use convergence::{Convergence, Finding};
 pub use metrics::{ErrorMetrics, QuantityError};
 pub use warnings::Warning;
 
@@ -36,6 +38,16 @@ pub struct Prepared {
 }
 
 impl Prepared {
+    /// How many times `execute` reports a start: each solver, and each convergence study.
+    pub fn tasks(&self) -> usize {
+        let studies = if self.scenario.convergence_levels.is_some() {
+            self.specs.iter().filter(|s| s.dt_s().is_some()).count()
+        } else {
+            0
+        };
+        self.specs.len() + studies
+    }
+
     /// What every solver of this scenario is given.
     pub fn problem(&self) -> Problem<'_> {
         let sc = &self.scenario;
@@ -109,6 +121,8 @@ impl SolverRun {
 pub struct Compared {
     pub run: SolverRun,
     pub error: ErrorMetrics,
+    /// The convergence study of a fixed-step solver, when the scenario asks for one.
+    pub convergence: Option<Convergence>,
 }
 
 /// Everything known about one finished scenario.
@@ -130,6 +144,9 @@ pub struct Analysis {
     /// Model warnings plus the trajectory warnings (slack string).
     pub warnings: Vec<Warning>,
     pub checks: Vec<CheckResult>,
+    /// With a convergence study: the reference against itself at 100x tighter tolerances
+    /// (max angle difference, rad), the yardstick's own accuracy.
+    pub yardstick: Option<f64>,
 }
 
 impl Analysis {
@@ -222,16 +239,43 @@ pub fn execute(
         .next()
         .expect("the reference always runs (prepare puts it first)");
     let amplitudes = metrics::amplitudes(&reference.trajectory.states);
+    let levels = prepared.scenario.convergence_levels;
+    let yardstick = match levels {
+        Some(_) => Some(convergence::yardstick(
+            &problem,
+            &reference.spec,
+            &reference.trajectory.states,
+        )?),
+        None => None,
+    };
     let compared: Vec<Compared> = runs
-        .map(|run| Compared {
-            error: metrics::against(
-                &reference.trajectory.states,
-                &run.trajectory.states,
-                &amplitudes,
-            ),
-            run,
+        .map(|run| {
+            let convergence = match (levels, run.spec.dt_s()) {
+                (Some(levels), Some(_)) => {
+                    on_solver(run.id());
+                    Some(convergence::study(
+                        &problem,
+                        &reference.trajectory.states,
+                        &amplitudes,
+                        yardstick.unwrap_or(0.0),
+                        &run.spec,
+                        &run.trajectory,
+                        levels,
+                    )?)
+                }
+                _ => None,
+            };
+            Ok(Compared {
+                error: metrics::against(
+                    &reference.trajectory.states,
+                    &run.trajectory.states,
+                    &amplitudes,
+                ),
+                convergence,
+                run,
+            })
         })
-        .collect();
+        .collect::<Result<_, SolveError>>()?;
     let errors: Vec<(SolverId, ErrorMetrics)> =
         compared.iter().map(|c| (c.run.id(), c.error)).collect();
     let states = |id| {
@@ -263,5 +307,6 @@ pub fn execute(
         paper_ode_vs_printed,
         warnings: all_warnings,
         checks,
+        yardstick,
     })
 }

@@ -22,7 +22,7 @@ pub(super) fn check_command(
         .into_iter()
         .map(|s| analysis::prepare(s, None))
         .collect::<Result<Vec<Prepared>, _>>()?;
-    let total: usize = prepared.iter().map(|p| p.specs.len()).sum();
+    let total: usize = prepared.iter().map(Prepared::tasks).sum();
     let progress = Progress::new(total as u64);
     let mut analyses: Vec<Analysis> = Vec::new();
     for p in prepared {
@@ -79,6 +79,7 @@ pub(super) fn convergence_command(
     solver: SolverId,
     levels: u32,
     out: &Path,
+    format: Format,
 ) -> Result<(), CliError> {
     let scenario = Scenario::load(path)?;
     let prepared = analysis::prepare(scenario, Some(&[]))?;
@@ -86,20 +87,33 @@ pub(super) fn convergence_command(
         StudyError::Input(e) => CliError::Input(e),
         StudyError::Solve(e) => CliError::Solve(e),
     })?;
-    print!("{}", study.table());
     let name = prepared.scenario.name.clone();
     let files = render::convergence::figures(&study);
     let dir = out.join(&name);
     for (file, bytes) in &files {
         output::write_file(&dir.join(file), bytes)?;
     }
-    println!(
-        "plots: {}",
-        files
-            .iter()
-            .map(|(f, _)| dir.join(f).display().to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    let plots: Vec<String> = files
+        .iter()
+        .map(|(f, _)| dir.join(f).display().to_string())
+        .collect();
+    match format {
+        Format::Text => {
+            print!("{}", study.table());
+            println!(
+                "{}",
+                render::report::verdict::convergence_sentence(solver, &study.convergence)
+            );
+            println!("plots: {}", plots.join(", "));
+        }
+        Format::Json => {
+            let mut v = serde_json::to_value(&study).expect("serializable");
+            v["plots"] = serde_json::json!(plots);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&v).expect("serializable")
+            );
+        }
+    }
     Ok(())
 }

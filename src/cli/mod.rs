@@ -39,6 +39,11 @@ enum Command {
         /// Only these solvers (comma-separated ids); `reference` always runs.
         #[arg(long, value_delimiter = ',', value_parser = parse_solver)]
         solvers: Option<Vec<SolverId>>,
+        /// Rerun every fixed-step solver at dt/2, ..., dt/2^(N-1) and report the observed order,
+        /// the extrapolated error and whether it converges to the exact equations (N from 3 to
+        /// 6; 1 turns a scenario's own `[convergence]` off).
+        #[arg(long, value_name = "N")]
+        convergence: Option<u32>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -59,12 +64,14 @@ enum Command {
         /// The solver to refine (rk4, paper-ode or a rapier formulation); default rk4.
         #[arg(long, default_value = "rk4", value_parser = parse_solver)]
         solver: SolverId,
-        /// How many levels (dt, dt/2, ..., dt/2^(N-1)).
+        /// How many levels (dt, dt/2, ..., dt/2^(N-1)), 3 to 12.
         #[arg(long, default_value_t = 4)]
         levels: u32,
         /// Output folder for the plots.
         #[arg(long, default_value = "reports")]
         out: PathBuf,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
     },
     /// Print derived groups, mode frequencies, resonance distances and warnings, without running.
     Explain {
@@ -116,8 +123,9 @@ pub fn main() -> Result<(), CliError> {
             scenarios,
             out,
             solvers,
+            convergence,
             format,
-        } => run::run_command(&scenarios, &out, solvers.as_deref(), format),
+        } => run::run_command(&scenarios, &out, solvers.as_deref(), convergence, format),
         Command::Check {
             scenarios,
             format,
@@ -128,7 +136,8 @@ pub fn main() -> Result<(), CliError> {
             solver,
             levels,
             out,
-        } => check::convergence_command(&scenario, solver, levels, &out),
+            format,
+        } => check::convergence_command(&scenario, solver, levels, &out, format),
         Command::Explain { scenario, format } => {
             let scenario = load_all(scenario.as_slice())?.remove(0);
             print!("{}", explain::explain(&scenario, format));

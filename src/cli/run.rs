@@ -15,17 +15,25 @@ pub(super) fn run_command(
     paths: &[PathBuf],
     out: &std::path::Path,
     selection: Option<&[SolverId]>,
+    convergence: Option<u32>,
     format: Format,
 ) -> Result<(), CliError> {
     // Everything that can be refused is refused before anything runs or is written.
     let prepared = load_all(paths)?
         .into_iter()
-        .map(|s| analysis::prepare(s, selection))
+        .map(|s| {
+            let s = match convergence {
+                None => s,
+                Some(1) => s.with_convergence(None, "--convergence")?,
+                Some(n) => s.with_convergence(Some(n), "--convergence")?,
+            };
+            analysis::prepare(s, selection)
+        })
         .collect::<Result<Vec<Prepared>, _>>()?;
     let invocation = render::Invocation {
         command: std::env::args().collect(),
     };
-    let total: usize = prepared.iter().map(|p| p.specs.len()).sum();
+    let total: usize = prepared.iter().map(Prepared::tasks).sum();
     let progress = Progress::new(total as u64);
     let mut reports = Vec::new();
     for p in prepared {

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::report::verdict::convergence_sentence;
 use super::table::{Cell, Table};
 use crate::analysis::Analysis;
 use crate::periodic::Stability;
@@ -75,5 +76,10 @@ pub fn run_text(a: &Analysis, dir: &Path) -> String {
         s,
         "  (errors: max |solver - reference| in rad and rad/s; the reference is the yardstick)"
     );
+    for c in &a.compared {
+        if let Some(study) = &c.convergence {
+            let _ = writeln!(s, "  {}", convergence_sentence(c.run.id(), study));
+        }
+    }
     s
 }

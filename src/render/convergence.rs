@@ -2,7 +2,8 @@
 //! `work-precision.svg` (error against wall time for rk4 and every engine formulation).
 
 use super::report::plot::{Curve, Panel, svg};
-use crate::convergence::{Level, Study};
+use crate::analysis::convergence::Level;
+use crate::convergence::Study;
 
 /// convergence.svg (error against dt) and work-precision.svg (error against wall time).
 pub fn figures(study: &Study) -> Vec<(String, Vec<u8>)> {
@@ -14,7 +15,11 @@ pub fn figures(study: &Study) -> Vec<(String, Vec<u8>)> {
         &format!("{}: error against dt", study.solver),
         "dt [s]",
         "max angle error [rad]",
-        vec![curve(study.solver.as_str(), &study.levels, |l| l.dt_s)],
+        vec![curve(
+            study.solver.as_str(),
+            &study.convergence.levels,
+            |l| l.dt_s,
+        )],
     );
     conv.log_x = true;
     conv.log_y = true;
@@ -25,7 +30,7 @@ pub fn figures(study: &Study) -> Vec<(String, Vec<u8>)> {
         study
             .work
             .iter()
-            .map(|(id, l)| curve(id.as_str(), l, |l| l.wall_s.max(1e-7)))
+            .map(|(id, c)| curve(id.as_str(), &c.levels, |l| l.wall_s.max(1e-7)))
             .collect(),
     );
     work.log_x = true;

@@ -3,20 +3,37 @@
 //! provides). Numbers are written in ryu's shortest round-trip form
 //! (`0.05`, `2.0914661524395018e-16`), so each parses back to the same f64.
 
+use crate::model::State;
 use crate::solvers::Trajectory;
 use crate::spec::Quantity;
 
 /// The CSV bytes of `trajectory`.
 pub fn render(trajectory: &Trajectory) -> Vec<u8> {
+    table(
+        &trajectory.t,
+        &trajectory.states,
+        &trajectory.diagnostics.columns(),
+    )
+}
+
+/// The CSV bytes of bare states at times `t` (an extrapolated trajectory has no diagnostics).
+pub fn states(t: &[f64], states: &[State]) -> Vec<u8> {
+    table(t, states, &[])
+}
+
+fn table(
+    t: &[f64],
+    states: &[State],
+    columns: &[(&'static str, &'static str, Vec<f64>)],
+) -> Vec<u8> {
     let mut w = ::csv::Writer::from_writer(Vec::new());
-    let columns = trajectory.diagnostics.columns();
     let mut header = vec!["t"];
     header.extend(Quantity::ALL.map(Quantity::name));
     header.extend(columns.iter().map(|c| c.0));
     w.write_record(&header)
         .expect("writing to memory cannot fail");
     let mut row: Vec<String> = Vec::with_capacity(header.len());
-    for (k, (t, x)) in trajectory.t.iter().zip(&trajectory.states).enumerate() {
+    for (k, (t, x)) in t.iter().zip(states).enumerate() {
         row.clear();
         row.push(number(*t));
         row.extend(x.iter().map(|&v| number(v)));

@@ -36,6 +36,14 @@ pub fn scenario_files(analysis: &Analysis, invocation: &Invocation) -> Vec<(Stri
         .runs()
         .map(|r| (format!("{}.csv", r.id()), csv::render(&r.trajectory)))
         .collect();
+    for c in &analysis.compared {
+        if let Some(e) = c.convergence.as_ref().and_then(|s| s.extrapolated.as_ref()) {
+            files.push((
+                format!("{}.extrapolated.csv", c.run.id()),
+                csv::states(&analysis.reference.trajectory.t, &e.states),
+            ));
+        }
+    }
     files.push(("summary.json".into(), summary::render(analysis)));
     files.push((RUN_FILE.into(), summary::run(analysis, invocation)));
     files.extend(report::render(analysis));

@@ -7,7 +7,9 @@
 use serde::Serialize;
 
 use super::Invocation;
-use crate::analysis::{Analysis, CheckResult, DiagnosticSummary, ErrorMetrics, Warning};
+use crate::analysis::{
+    Analysis, CheckResult, Convergence, DiagnosticSummary, ErrorMetrics, Warning,
+};
 use crate::model::{Groups, State};
 use crate::periodic::PeriodicOrbit;
 use crate::scenario::Scenario;
@@ -59,6 +61,8 @@ struct SolverOut<'a> {
     diagnostics: &'a DiagnosticSummary,
     /// Null for the reference itself.
     error_vs_reference: Option<&'a ErrorMetrics>,
+    /// The convergence study, when the scenario asks for one and the solver has a fixed step.
+    convergence: Option<&'a Convergence>,
 }
 
 /// The JSON bytes of `analysis`'s summary.
@@ -74,6 +78,7 @@ pub fn render(a: &Analysis) -> Vec<u8> {
             rhs_evals: r.trajectory.cost.rhs_evals,
             diagnostics: &r.diagnostics,
             error_vs_reference: a.find(r.id()).map(|c| &c.error),
+            convergence: a.find(r.id()).and_then(|c| c.convergence.as_ref()),
         })
         .collect();
     let summary = Summary {
@@ -109,12 +114,20 @@ pub fn run(a: &Analysis, invocation: &Invocation) -> Vec<u8> {
     struct Row {
         id: SolverId,
         wall_s: f64,
+        /// The convergence levels' wall times, s (the first is `wall_s`).
+        #[serde(skip_serializing_if = "Vec::is_empty")]
+        levels_wall_s: Vec<f64>,
     }
     let rows: Vec<Row> = a
         .runs()
         .map(|r| Row {
             id: r.id(),
             wall_s: r.trajectory.cost.wall_s,
+            levels_wall_s: a
+                .find(r.id())
+                .and_then(|c| c.convergence.as_ref())
+                .map(|s| s.levels.iter().map(|l| l.wall_s).collect())
+                .unwrap_or_default(),
         })
         .collect();
     json(&serde_json::json!({

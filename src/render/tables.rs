@@ -3,7 +3,7 @@
 
 use super::sig;
 use super::table::{Cell, Table};
-use crate::analysis::{Analysis, CheckResult, CheckStatus};
+use crate::analysis::{Analysis, CheckResult, CheckStatus, Finding};
 use crate::spec::Quantity;
 
 /// The inputs, derived groups, mode frequencies and resonance distances.
@@ -73,6 +73,59 @@ pub fn cost(a: &Analysis) -> Table {
         ]);
     }
     t
+}
+
+/// Every convergence study: per solver, its levels (dt, substeps, error, observed order), the
+/// self-convergence order, the extrapolated error and the finding; `None` when there are none.
+pub fn convergence(a: &Analysis) -> Option<Table> {
+    let mut t = Table::new(&[
+        "solver",
+        "dt [s]",
+        "substeps",
+        "error [rad]",
+        "order",
+        "self order",
+        "extrapolated [rad]",
+        "finding",
+    ]);
+    for c in &a.compared {
+        let Some(s) = &c.convergence else { continue };
+        for (i, l) in s.levels.iter().enumerate() {
+            let last = i + 1 == s.levels.len();
+            t.row(vec![
+                if i == 0 { c.run.id().as_str() } else { "" }.into(),
+                sig(l.dt_s).into(),
+                l.substeps.map_or("-".into(), |n| n.to_string()).into(),
+                sig(l.error).into(),
+                l.order.map_or("-".into(), |o| format!("{o:.2}")).into(),
+                if last {
+                    s.self_order.map_or("-".into(), |o| format!("{o:.2}"))
+                } else {
+                    String::new()
+                }
+                .into(),
+                if last {
+                    s.extrapolated.as_ref().map_or("-".into(), |e| sig(e.error))
+                } else {
+                    String::new()
+                }
+                .into(),
+                if last { finding_text(&s.finding) } else { "" }.into(),
+            ]);
+        }
+    }
+    (!t.rows.is_empty()).then_some(t)
+}
+
+/// A finding in a few words.
+pub fn finding_text(f: &Finding) -> &'static str {
+    match f {
+        Finding::ToExact { .. } => "converges to the exact equations",
+        Finding::ToSomethingElse { .. } => "converges to something else",
+        Finding::WithinResolution => "within the reference's resolution",
+        Finding::PreAsymptotic => "not yet asymptotic",
+        Finding::NoConvergence => "does not converge",
+    }
 }
 
 /// The text of a check's outcome.

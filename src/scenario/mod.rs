@@ -50,6 +50,9 @@ pub struct Scenario {
     pub solvers: Vec<SolverSpec>,
     /// The `[check]` bounds, for `solidpend check`.
     pub checks: Vec<Bound>,
+    /// `[convergence] levels`: rerun every fixed-step solver at dt/2, ..., dt/2^(levels-1)
+    /// (`None`: one level, no study).
+    pub convergence_levels: Option<u32>,
 }
 
 impl Scenario {
@@ -125,6 +128,20 @@ impl Scenario {
                 }
             })?;
         validate::validate(raw, source, stem)
+    }
+
+    /// This scenario with a convergence study of `levels` levels (or none), checked as the
+    /// `[convergence]` key is: `key` names where the request came from in a refusal.
+    pub fn with_convergence(
+        mut self,
+        levels: Option<u32>,
+        key: &str,
+    ) -> Result<Scenario, InputError> {
+        let c = rules::Check {
+            file: &self.source.clone(),
+        };
+        self.convergence_levels = validate::convergence(&c, key, levels.map(i64::from), &self)?;
+        Ok(self)
     }
 
     /// The spec of solver `id`, if this scenario configures it.

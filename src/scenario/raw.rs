@@ -32,6 +32,7 @@ pub struct RawScenario {
     pub initial: Option<RawInitial>,
     pub time: RawTime,
     pub solvers: Option<RawSolvers>,
+    pub convergence: Option<RawConvergence>,
     /// `[check.<solver>] <quantity> = bound`: CI regression bounds.
     pub check: Option<RawChecks>,
 }
@@ -115,6 +116,12 @@ pub struct RawInitial {
     pub phi: Option<f64>,
     pub theta_dot: Option<f64>,
     pub phi_dot: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawConvergence {
+    pub levels: i64,
 }
 
 #[derive(Debug, Deserialize)]

@@ -10,7 +10,9 @@ use super::series;
 use super::{Initial, Scenario};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
-use crate::spec::{EngineConfig, Precision, SolverSpec, StringModel, TimeGrid, Tolerances};
+use crate::spec::{
+    CONVERGENCE_LEVELS, EngineConfig, Precision, SolverSpec, StringModel, TimeGrid, Tolerances,
+};
 
 /// Gravity when the file gives none, m/s^2.
 pub const DEFAULT_G: f64 = 9.81;
@@ -91,7 +93,7 @@ pub(super) fn validate(
     let groups = Groups::new(&params);
     series::guard(&c, &groups, &series_config, &initial)?;
     let checks = checks::checks(&c, raw.check, &solvers)?;
-    Ok(Scenario {
+    let mut scenario = Scenario {
         name,
         description: raw.description,
         source: file.to_string(),
@@ -102,7 +104,58 @@ pub(super) fn validate(
         time,
         solvers,
         checks,
-    })
+        convergence_levels: None,
+    };
+    scenario.convergence_levels = convergence(
+        &c,
+        "convergence.levels",
+        raw.convergence.map(|r| r.levels),
+        &scenario,
+    )?;
+    Ok(scenario)
+}
+
+/// A convergence study's level count: within [`CONVERGENCE_LEVELS`], and its finest level
+/// within every fixed-step solver's step budget.
+pub(super) fn convergence(
+    c: &Check,
+    key: &str,
+    levels: Option<i64>,
+    sc: &Scenario,
+) -> Result<Option<u32>, InputError> {
+    let Some(levels) = levels else {
+        return Ok(None);
+    };
+    let range = CONVERGENCE_LEVELS;
+    if !(i64::from(*range.start())..=i64::from(*range.end())).contains(&levels) {
+        return Err(c.invalid(
+            key,
+            levels,
+            format!(
+                "must be a whole number from {} to {} (dt, dt/2, ... dt/2^(levels-1))",
+                range.start(),
+                range.end()
+            ),
+        ));
+    }
+    let finest = 2f64.powi(levels as i32 - 1);
+    for s in &sc.solvers {
+        if let Some(dt) = s.dt_s() {
+            let steps = sc.time.duration_s() / dt * finest;
+            if steps > MAX_STEPS {
+                return Err(c.invalid(
+                    key,
+                    levels,
+                    format!(
+                        "gives {} {steps:e} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
+                        s.id(),
+                        dt / finest
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(Some(levels as u32))
 }
 
 fn name(c: &Check, name: Option<String>, stem: Option<&str>) -> Result<String, InputError> {

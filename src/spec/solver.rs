@@ -271,6 +271,10 @@ impl SolverSpec {
     }
 }
 
+/// How many dt levels a convergence study takes: dt, dt/2, ..., dt/2^(n-1). Three are the
+/// fewest that give a self-convergence order; each level doubles the cost, so six at most.
+pub const CONVERGENCE_LEVELS: std::ops::RangeInclusive<u32> = 3..=6;
+
 /// The common output grid: samples at t_k = k `sample_s`, k = 0..=`n_intervals`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TimeGrid {

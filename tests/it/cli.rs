@@ -306,3 +306,93 @@ fn explain_warns_near_a_parametric_tongue() {
         "{out}"
     );
 }
+
+#[test]
+fn run_with_a_convergence_study_writes_the_extrapolation_and_the_findings() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/moderate.toml");
+    let out = solidpend()
+        .arg("run")
+        .arg(&scenario)
+        .args([
+            "--solvers",
+            "rk4,rapier-distance",
+            "--convergence",
+            "3",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("rapier-distance converges to the exact equations at order"),
+        "{text}"
+    );
+    let folder = dir.path().join("moderate");
+    let summary: Value =
+        serde_json::from_slice(&std::fs::read(folder.join("summary.json")).unwrap()).unwrap();
+    let c = &summary["solvers"][2]["convergence"];
+    assert_eq!(summary["solvers"][2]["id"], "rapier-distance");
+    assert_eq!(c["finding"], "to-exact");
+    assert_eq!(c["levels"].as_array().unwrap().len(), 3);
+    assert_eq!(c["levels"][1]["dt_s"], 5e-4);
+    assert_eq!(c["levels"][1]["substeps"], 4);
+    // The extrapolated trajectory is its own CSV, and its error is the summary's.
+    let (header, rows) = read_csv(&folder.join("rapier-distance.extrapolated.csv"));
+    assert_eq!(header, ["t", "theta", "phi", "theta_dot", "phi_dot"]);
+    let (_, reference) = read_csv(&folder.join("reference.csv"));
+    let worst = rows.iter().zip(&reference).fold(0.0_f64, |m, (a, b)| {
+        m.max((a[1] - b[1]).abs()).max((a[2] - b[2]).abs())
+    });
+    assert_eq!(worst, c["extrapolated"]["error"].as_f64().unwrap());
+    // The study is off again with --convergence 1, and a level count out of range is refused.
+    let out = solidpend()
+        .arg("run")
+        .arg(&scenario)
+        .args(["--solvers", "rk4", "--convergence", "2", "--out"])
+        .arg(dir.path().join("other"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--convergence = 2"));
+    assert!(!dir.path().join("other").exists());
+}
+
+#[test]
+fn convergence_json_gives_levels_the_extrapolation_and_the_finding() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/moderate.toml");
+    let out = solidpend()
+        .arg("convergence")
+        .arg(&scenario)
+        .args([
+            "--solver",
+            "rapier-distance",
+            "--levels",
+            "3",
+            "--format",
+            "json",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["solver"], "rapier-distance");
+    assert_eq!(v["finding"], "to-exact");
+    let levels = v["levels"].as_array().unwrap();
+    assert_eq!(levels.len(), 3);
+    for l in levels {
+        assert!(l["dt_s"].is_f64() && l["error"].is_f64() && l["substeps"] == 4);
+    }
+    // Measured on moderate.toml: orders 1.07 and 1.03 against the reference.
+    assert!((levels[2]["order"].as_f64().unwrap() - 1.0).abs() < 0.15);
+    assert!(v["extrapolated"]["error"].as_f64().unwrap() < levels[2]["error"].as_f64().unwrap());
+}

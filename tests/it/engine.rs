@@ -347,9 +347,11 @@ fn the_engine_reads_back_its_initial_state() {
     }
 }
 
-/// The shipped scenario `name` analysed with every solver it configures.
+/// The shipped scenario `name` analysed with every solver it configures, without its
+/// convergence study (these tests look at single runs; `convergence.rs` tests the studies).
 fn analysed(name: &str) -> analysis::Analysis {
-    analysis::execute(analysis::prepare(shipped(name), None).unwrap(), &mut |_| {}).unwrap()
+    let sc = shipped(name).with_convergence(None, "test").unwrap();
+    analysis::execute(analysis::prepare(sc, None).unwrap(), &mut |_| {}).unwrap()
 }
 
 fn engine_ids() -> impl Iterator<Item = SolverId> {

@@ -594,3 +594,29 @@ fn check_bounds_are_checked() {
         "runs",
     );
 }
+
+#[test]
+fn convergence_levels_are_checked() {
+    let with = |levels: &str| format!("{BASE}[convergence]\nlevels = {levels}\n");
+    check(&with("2"), "convergence.levels", "from 3 to 6");
+    check(&with("7"), "convergence.levels", "from 3 to 6");
+    check(&with("3.5"), "convergence.levels", "invalid type");
+    // 1e9 steps at the base dt are allowed; the finest level (dt/4) would take 4e9.
+    let long = replace("duration = 1.0", "duration = 100.0").replacen(
+        "rk4 = { dt = 1e-3 }",
+        "rk4 = { dt = 1e-7 }",
+        1,
+    );
+    check(
+        &format!("{long}[convergence]\nlevels = 3\n"),
+        "convergence.levels",
+        "4e9 steps",
+    );
+    // The run flag is checked by the same rule, naming the flag.
+    let sc = Scenario::parse(BASE, "case.toml", Some("case")).unwrap();
+    let e = sc
+        .with_convergence(Some(9), "--convergence")
+        .unwrap_err()
+        .to_string();
+    check_message(&e, "--convergence = 9", "from 3 to 6");
+}

@@ -7,7 +7,7 @@
 use std::fmt::Write as _;
 
 use super::plot::colour;
-use super::{NO_CHECKS, RELATIVE, check_table, tables, verdict};
+use super::{CONVERGENCE, NO_CHECKS, RELATIVE, check_table, tables, verdict};
 use crate::analysis::Analysis;
 use crate::render::xml;
 
@@ -49,6 +49,10 @@ pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
         xml(RELATIVE)
     );
     s.push_str(&tables::errors(a).html());
+    if let Some(t) = tables::convergence(a) {
+        let _ = writeln!(s, "<h2>Convergence</h2>\n<p>{}</p>", xml(CONVERGENCE));
+        s.push_str(&t.html());
+    }
     s.push_str("<h2>Cost</h2>\n");
     s.push_str(&tables::cost(a).html());
     s.push_str("<h2>Checks</h2>\n");

@@ -41,6 +41,18 @@ fn check_table(a: &Analysis) -> Option<super::table::Table> {
 
 const NO_CHECKS: &str = "No [check] bounds are set for this scenario.";
 const RELATIVE: &str = "Relative is max-abs over the reference's max |quantity|.";
+const CONVERGENCE: &str = "Every fixed-step solver rerun at dt/2, dt/4, ... (the engine with its substeps). \
+    Error: the larger of the theta and phi max-abs errors against the reference; order: log2 of \
+    the error ratio to the previous level; self order: from the differences between successive \
+    levels alone, no reference needed; extrapolated: Richardson on the two finest levels at the \
+    integer order nearest the self order. The reference's resolution is its own difference from \
+    a rerun at 100x tighter tolerances (times 2), or 1e-11 of the angle amplitude if larger. A \
+    solver converges to the exact equations when the extrapolation takes at least a factor 4 \
+    off the finest level's error or reaches the resolution; converges to something else when \
+    it does not, or when its levels agree with each other 1000x closer than with the \
+    reference; is not yet asymptotic when its observed order still rises by more than 0.1; is \
+    within the resolution when even its coarsest level is; and does not converge when the \
+    differences between its levels do not shrink.";
 
 fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
     let sc = &a.scenario;
@@ -63,6 +75,10 @@ fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
     }
     let _ = write!(s, "\n## Errors against the reference\n\n{RELATIVE}\n\n");
     s.push_str(&tables::errors(a).markdown());
+    if let Some(t) = tables::convergence(a) {
+        let _ = write!(s, "\n## Convergence\n\n{CONVERGENCE}\n\n");
+        s.push_str(&t.markdown());
+    }
     s.push_str("\n## Cost\n\n");
     s.push_str(&tables::cost(a).markdown());
     s.push_str("\n## Checks\n\n");

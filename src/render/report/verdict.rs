@@ -3,7 +3,7 @@
 //! ODE agrees with its series while both differ from the physics. Every sentence carries its
 //! number.
 
-use crate::analysis::{Analysis, Compared};
+use crate::analysis::{Analysis, Compared, Convergence, Finding};
 use crate::render::sig;
 use crate::spec::{Quantity, SolverId};
 
@@ -24,6 +24,11 @@ fn worst_relative(c: &Compared) -> (f64, Quantity) {
 pub fn sentences(a: &Analysis) -> Vec<String> {
     let mut out = Vec::new();
     for c in &a.compared {
+        let convergence = c
+            .convergence
+            .as_ref()
+            .map(|s| format!(" {}", convergence_sentence(c.run.id(), s)))
+            .unwrap_or_default();
         let (rel, q) = worst_relative(c);
         let word = if rel < AGREES {
             "agrees with the exact equations"
@@ -33,7 +38,7 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
             "disagrees with the exact equations"
         };
         out.push(format!(
-            "{} {word}: max error {} rad in theta and {} rad in phi ({} of the {q} amplitude {} rad).",
+            "{} {word}: max error {} rad in theta and {} rad in phi ({} of the {q} amplitude {} rad).{convergence}",
             c.run.id(),
             sig(c.error.get(Quantity::Theta).max_abs),
             sig(c.error.get(Quantity::Phi).max_abs),
@@ -68,4 +73,60 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
         );
     }
     out
+}
+
+/// What a convergence study found, in one sentence with its numbers.
+pub fn convergence_sentence(id: SolverId, c: &Convergence) -> String {
+    let (first, last) = (&c.levels[0], &c.levels[c.levels.len() - 1]);
+    let span = format!(
+        "dt {} to {} s: error {} to {} rad",
+        sig(first.dt_s),
+        sig(last.dt_s),
+        sig(first.error),
+        sig(last.error)
+    );
+    let extrapolated = c
+        .extrapolated
+        .as_ref()
+        .map(|e| format!("; extrapolated at order {}: {} rad", e.order, sig(e.error)))
+        .unwrap_or_default();
+    match c.finding {
+        Finding::ToExact { order } => format!(
+            "{id} converges to the exact equations at order {:.2} ({span}{extrapolated}).",
+            order
+        ),
+        Finding::ToSomethingElse { order: Some(order) } => format!(
+            "{id} converges at order {order:.2}, but to something else: the extrapolation does \
+             not remove its error ({span}{extrapolated})."
+        ),
+        Finding::ToSomethingElse { order: None } => format!(
+            "{id} converges to something else: its levels agree with each other to {} rad, \
+             far closer than to the exact equations ({span}).",
+            sig(c.differences.last().copied().unwrap_or(f64::NAN))
+        ),
+        Finding::WithinResolution => format!(
+            "{id} agrees with the exact equations at every level to within what the reference \
+             resolves, {} rad ({span}).",
+            sig(c.resolution)
+        ),
+        Finding::PreAsymptotic => format!(
+            "{id} is not yet in its asymptotic range: its observed order still rises ({}); \
+             refine dt further before judging ({span}{extrapolated}).",
+            c.levels
+                .iter()
+                .filter_map(|l| l.order)
+                .map(|o| format!("{o:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Finding::NoConvergence => format!(
+            "{id} does not converge as dt falls: the differences between its levels do not \
+             shrink ({}), a precision floor or chaos ({span}).",
+            c.differences
+                .iter()
+                .map(|d| sig(*d))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }

@@ -77,7 +77,7 @@ fn errors(p: &Params, x0: State, seconds: f64, string: StringModel, rates: Rates
 }
 
 #[test]
-fn central_differences_give_the_rates_at_the_sample_instant() {
+fn slow_central_differences_give_the_rates_at_the_sample_instant() {
     let f64_build = std::mem::size_of::<Real>() == 8;
     for (name, p, x0, seconds) in cases() {
         for string in [
