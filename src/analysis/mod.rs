@@ -294,8 +294,18 @@ pub fn execute(
     all_warnings.extend(
         std::iter::once(&reference)
             .chain(compared.iter().map(|c| &c.run))
+            // The taut-string model's tension: the engine's own is its joint's, shown in its
+            // columns (a rope's slack flag), not a statement about the model.
+            .filter(|r| !matches!(r.spec, SolverSpec::Engine(_)))
             .filter_map(|r| warnings::slack_warning(r.id(), &r.diagnostics)),
     );
+    all_warnings.extend(compared.iter().filter_map(|c| {
+        warnings::rope_substeps_warning(
+            &c.run.spec,
+            reference.diagnostics.min_tension_n,
+            &prepared.scenario.params,
+        )
+    }));
     let checks = checks::evaluate(&prepared.scenario.checks, &errors);
     Ok(Analysis {
         scenario: prepared.scenario,

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::DiagnosticSummary;
 use crate::model::{Groups, Params};
 use crate::scenario::Scenario;
-use crate::spec::{SeriesSpec, SeriesVariant, SolverId};
+use crate::spec::{SeriesSpec, SeriesVariant, SolverId, SolverSpec, StringModel};
 
 /// A mode within this distance (in units of w) of an integer n is "near" the resonance
 /// D_n = 0; the periodic response grows like 1/D_n there. 0.05 w is where a 1% forcing gives a
@@ -172,6 +172,38 @@ pub fn model_warnings(p: &Params, gr: &Groups) -> Vec<Warning> {
         });
     }
     out
+}
+
+/// Below this fraction of m g the model's tension is small enough for the rope's early
+/// release at more than one substep to matter (`docs/engine.md`: on slack-string.toml at 4
+/// substeps the rope lets go 11 ms early, as its tension falls through 2 N of 25).
+pub const ROPE_LOW_TENSION: f64 = 0.5;
+
+/// A rope run with more than one substep where the model's tension comes near zero: its
+/// release there is early (a kinematic anchor's velocity changes only in a step's first
+/// substep), so say so before anyone reads its slack times.
+pub fn rope_substeps_warning(
+    spec: &SolverSpec,
+    min_tension_n: Option<f64>,
+    p: &Params,
+) -> Option<Warning> {
+    let SolverSpec::Engine(c) = spec else {
+        return None;
+    };
+    let low = min_tension_n? < ROPE_LOW_TENSION * p.m * p.g;
+    (c.string == StringModel::Rope && c.substeps > 1 && low).then(|| Warning {
+        code: "rope-substeps",
+        message: format!(
+            "{}: with {} substeps a kinematic anchor's velocity changes only in each step's \
+             first substep, so where the string's tension is small (here down to {:.3} N, \
+             m g = {:.3} N) the rope lets go early (measured 11 ms early on slack-string.toml at \
+             4 substeps); time a slackening with substeps = 1",
+            spec.id(),
+            c.substeps,
+            min_tension_n.unwrap_or(f64::NAN),
+            p.m * p.g
+        ),
+    })
 }
 
 /// The slack-string warning for one solver's trajectory.

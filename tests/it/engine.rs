@@ -475,3 +475,34 @@ fn engine_angles_count_whole_turns_of_a_whirling_string() {
         assert!(angle < 0.1, "{id}: {angle}");
     }
 }
+
+#[test]
+fn a_rope_with_substeps_near_zero_tension_is_warned_about() {
+    // slack-string.toml runs one substep, so its rope lets go on time and no warning is due;
+    // at 4 substeps the rope lets go 11 ms early (docs/engine.md) and the report must say so.
+    // paper-h200's rope runs 4 substeps, but its tension never falls below 96 N of m g = 98 N.
+    let codes =
+        |a: &analysis::Analysis| -> Vec<&str> { a.warnings.iter().map(|w| w.code).collect() };
+    let one = analysed("slack-string");
+    assert!(!codes(&one).contains(&"rope-substeps"));
+    let mut sc = shipped("slack-string");
+    for s in &mut sc.solvers {
+        if let SolverSpec::Engine(c) = s {
+            c.substeps = 4;
+        }
+    }
+    let four = analysis::execute(analysis::prepare(sc, None).unwrap(), &mut |_| {}).unwrap();
+    assert!(
+        codes(&four).contains(&"rope-substeps"),
+        "{:?}",
+        codes(&four)
+    );
+    // The model's slack is warned about from the model's tension, not from the engine's.
+    assert!(
+        four.warnings
+            .iter()
+            .filter(|w| w.code == "string-slack")
+            .all(|w| !w.message.starts_with("rapier"))
+    );
+    assert!(!codes(&analysed("paper-h200")).contains(&"rope-substeps"));
+}

@@ -1,12 +1,13 @@
 //! The report's figures: the setup drawn to scale (like the paper's Figure 1), the four
 //! quantities against tau with every solver overlaid (Figs 2-5), phase portraits (Figs 6-11),
-//! each solver's error against the reference on a log scale, and the diagnostics (tension with
-//! T = 0 marked, energy-work residual, joint drift).
+//! each solver's error against the reference on a log scale, and the diagnostics (the model's
+//! tension with T = 0 marked, the engine's own tension against it, energy-work residual, joint
+//! drift).
 
 use super::plot::{Curve, Panel, svg};
 use crate::analysis::Analysis;
 use crate::model::Params;
-use crate::spec::{Body, Quantity, ShapeKind};
+use crate::spec::{Body, Quantity, ShapeKind, SolverSpec};
 
 /// Axis labels of the four quantities (' = d/dt).
 const LABELS: [&str; 4] = ["theta [rad]", "phi [rad]", "theta' [rad/s]", "phi' [rad/s]"];
@@ -109,43 +110,73 @@ fn errors(a: &Analysis) -> String {
 }
 
 fn diagnostics(a: &Analysis) -> Option<String> {
-    let column = |pick: fn(&crate::solvers::Diagnostics) -> Option<&Vec<f64>>| -> Vec<Curve> {
-        a.runs()
-            .filter_map(|r| {
-                let values = pick(&r.trajectory.diagnostics)?;
-                Some(Curve {
-                    name: r.id().to_string(),
-                    points: r
-                        .trajectory
-                        .t
-                        .iter()
-                        .zip(values)
-                        .map(|(&t, &v)| (tau(a, t), v))
-                        .collect(),
-                })
-            })
-            .collect()
+    let curve = |name: String, t: &[f64], values: &mut dyn Iterator<Item = f64>| Curve {
+        name,
+        points: t.iter().zip(values).map(|(&t, v)| (tau(a, t), v)).collect(),
     };
+    let column =
+        |pick: fn(&crate::solvers::Diagnostics) -> Option<&Vec<f64>>, engine: bool| -> Vec<Curve> {
+            a.runs()
+                .filter(|r| matches!(r.spec, SolverSpec::Engine(_)) == engine)
+                .filter_map(|r| {
+                    let values = pick(&r.trajectory.diagnostics)?;
+                    Some(curve(
+                        r.id().to_string(),
+                        &r.trajectory.t,
+                        &mut values.iter().copied(),
+                    ))
+                })
+                .collect()
+        };
     let mut panels = Vec::new();
-    let tension = column(|d| d.tension.as_ref());
+    // The taut-string model's tension, as each ODE solver's state gives it.
+    let tension = column(|d| d.tension.as_ref(), false);
     if !tension.is_empty() {
-        let mut p = Panel::new("string tension (T = 0 marked)", "tau", "T [N]", tension);
+        let mut p = Panel::new("model tension (T = 0 marked)", "tau", "T [N]", tension);
         p.hline = Some(0.0);
         panels.push(p);
     }
-    let energy = column(|d| d.energy_residual.as_ref());
+    // The engine's own tension, from its joint's impulse, against the model's.
+    let model = a.reference.trajectory.diagnostics.tension.as_ref();
+    let engine: Vec<Curve> = a
+        .compared
+        .iter()
+        .filter_map(|c| {
+            let own = c.run.trajectory.diagnostics.tension.as_ref()?;
+            let model = model?;
+            matches!(c.run.spec, SolverSpec::Engine(_)).then(|| {
+                curve(
+                    c.run.id().to_string(),
+                    &c.run.trajectory.t,
+                    &mut own.iter().zip(model).map(|(e, m)| e - m),
+                )
+            })
+        })
+        .collect();
+    if !engine.is_empty() {
+        let mut p = Panel::new("|engine tension - model tension|", "tau", "T [N]", engine);
+        p.log_y = true;
+        panels.push(p);
+    }
+    let energy = column(|d| d.energy_residual.as_ref(), false);
     if !energy.is_empty() {
         let mut p = Panel::new("|E - E0 - W|", "tau", "residual [J]", energy);
         p.log_y = true;
         panels.push(p);
     }
-    let drift = column(|d| d.drift.as_ref());
+    let drift = column(|d| d.drift.as_ref(), true);
     if !drift.is_empty() {
         let mut p = Panel::new("joint drift ||O1 O2| - l|", "tau", "drift [m]", drift);
         p.log_y = true;
         panels.push(p);
     }
-    (!panels.is_empty()).then(|| svg(&panels, panels.len().min(3), (1200, 420)))
+    let cols = if panels.len() > 3 {
+        2
+    } else {
+        panels.len().max(1)
+    };
+    let rows = panels.len().div_ceil(cols) as u32;
+    (!panels.is_empty()).then(|| svg(&panels, cols, (1200, 420 * rows)))
 }
 
 /// The body's outline in world coordinates (Y up) at angle `phi` with O2 at `o2`.
