@@ -183,45 +183,47 @@ pub fn study(
     let settled = differences.last().is_some_and(|&d| d <= SETTLED * finest);
     let orders: Vec<f64> = out.iter().filter_map(|l| l.order).collect();
     let rising = orders.len() >= 2 && orders[orders.len() - 1] > orders[orders.len() - 2] + RISING;
-    let (finding, extrapolated) = if coarsest <= resolution {
-        (Finding::WithinResolution, None)
+    // The extrapolation, wherever the levels have a self-convergence order: also for a solver
+    // settled in dt (paper-ode: RK4 converging on its own ODE at order 4) or within the
+    // resolution, so that every study reports its extrapolated error.
+    let converging = self_order.filter(|&p| p >= 0.5);
+    let extrapolated = converging.map(|p| {
+        let order = p.round().clamp(1.0, 8.0) as u32;
+        let (coarse, fine) = (
+            &runs[runs.len() - 2].1.states,
+            &runs[runs.len() - 1].1.states,
+        );
+        let factor = 1.0 / (2f64.powi(order as i32) - 1.0);
+        let states: Vec<State> = coarse
+            .iter()
+            .zip(fine)
+            .map(|(c, f)| std::array::from_fn(|q| f[q] + (f[q] - c[q]) * factor))
+            .collect();
+        let metrics = metrics::against(reference, &states, amplitudes);
+        Extrapolated {
+            order,
+            error: metrics.angle_error(),
+            metrics,
+            states,
+        }
+    });
+    let finding = if coarsest <= resolution {
+        Finding::WithinResolution
     } else if settled {
-        (Finding::ToSomethingElse { order: None }, None)
+        Finding::ToSomethingElse { order: None }
     } else {
-        match self_order.filter(|&p| p >= 0.5) {
-            None => (Finding::NoConvergence, None),
-            Some(p) => {
-                let order = p.round().clamp(1.0, 8.0) as u32;
-                let (coarse, fine) = (
-                    &runs[runs.len() - 2].1.states,
-                    &runs[runs.len() - 1].1.states,
-                );
-                let factor = 1.0 / (2f64.powi(order as i32) - 1.0);
-                let states: Vec<State> = coarse
-                    .iter()
-                    .zip(fine)
-                    .map(|(c, f)| std::array::from_fn(|q| f[q] + (f[q] - c[q]) * factor))
-                    .collect();
-                let metrics = metrics::against(reference, &states, amplitudes);
-                let error = metrics.angle_error();
-                let reaches = error <= resolution || finest <= resolution;
-                let finding = if error * EXPLAINED <= finest || reaches {
+        match (converging, &extrapolated) {
+            (Some(p), Some(e)) => {
+                let reaches = e.error <= resolution || finest <= resolution;
+                if e.error * EXPLAINED <= finest || reaches {
                     Finding::ToExact { order: p }
                 } else if rising {
                     Finding::PreAsymptotic
                 } else {
                     Finding::ToSomethingElse { order: Some(p) }
-                };
-                (
-                    finding,
-                    Some(Extrapolated {
-                        order,
-                        error,
-                        metrics,
-                        states,
-                    }),
-                )
+                }
             }
+            _ => Finding::NoConvergence,
         }
     };
     Ok(Convergence {

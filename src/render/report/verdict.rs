@@ -101,12 +101,12 @@ pub fn convergence_sentence(id: SolverId, c: &Convergence) -> String {
         ),
         Finding::ToSomethingElse { order: None } => format!(
             "{id} converges to something else: its levels agree with each other to {} rad, \
-             far closer than to the exact equations ({span}).",
+             far closer than to the exact equations ({span}{extrapolated}).",
             sig(c.differences.last().copied().unwrap_or(f64::NAN))
         ),
         Finding::WithinResolution => format!(
             "{id} agrees with the exact equations at every level to within what the reference \
-             resolves, {} rad ({span}).",
+             resolves, {} rad ({span}{extrapolated}).",
             sig(c.resolution)
         ),
         Finding::PreAsymptotic => format!(
