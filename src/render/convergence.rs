@@ -2,24 +2,23 @@
 //! `work-precision.svg` (error against wall time for rk4 and every engine formulation).
 
 use super::report::plot::{Curve, Panel, svg};
+use super::style;
 use crate::analysis::convergence::Level;
 use crate::convergence::Study;
+use crate::spec::SolverId;
 
 /// convergence.svg (error against dt) and work-precision.svg (error against wall time).
 pub fn figures(study: &Study) -> Vec<(String, Vec<u8>)> {
-    let curve = |name: &str, levels: &[Level], x: fn(&Level) -> f64| Curve {
-        name: name.to_string(),
+    let curve = |id: SolverId, levels: &[Level], x: fn(&Level) -> f64| Curve {
+        name: id.to_string(),
+        style: style::of(id),
         points: levels.iter().map(|l| (x(l), l.error)).collect(),
     };
     let mut conv = Panel::new(
         &format!("{}: error against dt", study.solver),
         "dt [s]",
         "max angle error [rad]",
-        vec![curve(
-            study.solver.as_str(),
-            &study.convergence.levels,
-            |l| l.dt_s,
-        )],
+        vec![curve(study.solver, &study.convergence.levels, |l| l.dt_s)],
     );
     conv.log_x = true;
     conv.log_y = true;
@@ -30,7 +29,7 @@ pub fn figures(study: &Study) -> Vec<(String, Vec<u8>)> {
         study
             .work
             .iter()
-            .map(|(id, c)| curve(id.as_str(), &c.levels, |l| l.wall_s.max(1e-7)))
+            .map(|(id, c)| curve(*id, &c.levels, |l| l.wall_s.max(1e-7)))
             .collect(),
     );
     work.log_x = true;

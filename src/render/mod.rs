@@ -10,6 +10,7 @@ pub mod convergence;
 pub mod csv;
 pub mod junit;
 pub mod report;
+pub mod style;
 pub mod summary;
 pub mod table;
 pub mod tables;

@@ -10,7 +10,7 @@ use quick_xml::events::Event;
 use quick_xml::reader::Reader;
 
 use solidpend::analysis;
-use solidpend::render::tables;
+use solidpend::render::{style, tables};
 use solidpend::spec::SolverId;
 
 use crate::helpers::shipped;
@@ -50,40 +50,27 @@ fn run_into(dir: &Path, scenario: &str, extra: &[&str]) -> PathBuf {
 }
 
 fn check_report(folder: &Path, solvers: &[&str]) {
-    for (figure, curves) in [
-        ("timeseries.svg", solvers.len()),
-        ("phase.svg", solvers.len()),
-        ("errors.svg", solvers.len() - 1),
-        ("setup.svg", 4),
+    // One legend per figure, beside its panels: each curve's name appears exactly once.
+    for (figure, names) in [
+        ("timeseries.svg", solvers.to_vec()),
+        ("phase.svg", solvers.to_vec()),
+        ("errors.svg", solvers[1..].to_vec()),
+        (
+            "setup.svg",
+            vec!["anchor path (ellipse)", "string O1-O2", "body", "O2 to C"],
+        ),
     ] {
         let texts = xml_texts(&std::fs::read_to_string(folder.join(figure)).unwrap());
-        let panels = match figure {
-            "timeseries.svg" | "errors.svg" => 4,
-            "phase.svg" => 2,
-            _ => 1,
-        };
-        if figure != "setup.svg" {
-            let ids: &[&str] = if figure == "errors.svg" {
-                &solvers[1..]
-            } else {
-                solvers
-            };
-            for id in ids {
-                let n = texts.iter().filter(|t| t == id).count();
-                assert_eq!(n, panels, "{figure}: legend entries for {id}");
-            }
+        for name in &names {
+            let n = texts.iter().filter(|t| t == name).count();
+            assert_eq!(n, 1, "{figure}: legend entries for {name}");
         }
-        let legend = texts
-            .iter()
-            .filter(|t| {
-                solvers.contains(&t.as_str())
-                    || t.starts_with("anchor")
-                    || t.starts_with("string")
-                    || *t == "body"
-                    || *t == "O2 to C"
-            })
-            .count();
-        assert_eq!(legend, curves * panels, "{figure}: {legend} legend entries");
+        if figure == "errors.svg" {
+            assert!(
+                !texts.iter().any(|t| t == "reference"),
+                "errors.svg lists the reference"
+            );
+        }
     }
     let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
     xml_texts(html.trim_start_matches("<!DOCTYPE html>"));
@@ -272,4 +259,108 @@ fn convergence_prints_orders_and_writes_plots() {
     for f in ["convergence.svg", "work-precision.svg"] {
         xml_texts(&std::fs::read_to_string(dir.path().join("fixed-anchor").join(f)).unwrap());
     }
+}
+
+/// For every legend entry of `svg` that names a solver: (id, stroke colour, dasharray) of the
+/// legend sample drawn just before its text.
+fn legend_styles(svg: &str) -> Vec<(String, String, Option<String>)> {
+    let mut out = Vec::new();
+    let mut last: Option<(String, Option<String>)> = None;
+    let attr = |tag: &str, name: &str| {
+        tag.split(&format!(" {name}=\""))
+            .nth(1)
+            .map(|r| r[..r.find('"').unwrap()].to_string())
+    };
+    for piece in svg.split('<').skip(1) {
+        if piece.starts_with("polyline") {
+            last = attr(piece, "stroke").map(|c| (c, attr(piece, "stroke-dasharray")));
+        } else if piece.starts_with("text") {
+            let text = piece[piece.find('>').unwrap() + 1..].trim();
+            if let (Ok(id), Some((colour, dash))) = (text.parse::<SolverId>(), &last) {
+                out.push((id.to_string(), colour.clone(), dash.clone()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_solver_looks_the_same_in_every_figure_and_the_animation() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = run_into(dir.path(), "paper-h50", &["--convergence", "1"]);
+    let mut seen = 0;
+    for figure in [
+        "timeseries.svg",
+        "phase.svg",
+        "errors.svg",
+        "diagnostics.svg",
+    ] {
+        let svg = std::fs::read_to_string(folder.join(figure)).unwrap();
+        for (id, colour, dash) in legend_styles(&svg) {
+            let s = style::of(id.parse().unwrap());
+            assert_eq!(colour, s.hex(), "{figure}: {id}'s colour");
+            assert_eq!(dash.as_deref(), s.dash, "{figure}: {id}'s dash");
+            // Its curves carry the same dash as its legend sample.
+            let curves = svg.matches(&format!("stroke=\"{}\"", s.hex())).count();
+            let dashed = svg
+                .matches(&format!("stroke=\"{}\" stroke-dasharray=", s.hex()))
+                .count();
+            assert_eq!(
+                dashed,
+                if s.dash.is_some() { curves } else { 0 },
+                "{figure}: {id}"
+            );
+            seen += 1;
+        }
+    }
+    // 13 solvers in timeseries and phase, 12 in errors, the diagnostics' own sets.
+    assert!(seen > 40, "only {seen} legend entries checked");
+    let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
+    for id in SolverId::all() {
+        let s = style::of(id);
+        let entry = format!(
+            "\"id\":\"{id}\",\"colour\":\"{}\",\"width\":{}",
+            s.css(),
+            s.width
+        );
+        assert!(html.contains(&entry), "the animation's style for {id}");
+    }
+}
+
+#[test]
+fn solver_styles_are_distinct() {
+    let styles: Vec<_> = SolverId::all().map(style::of).collect();
+    for (i, a) in styles.iter().enumerate() {
+        for b in &styles[..i] {
+            assert_ne!(a.rgb, b.rgb, "two solvers share a colour");
+        }
+    }
+    // The reference is drawn last, thin and black.
+    let r = style::of(SolverId::Reference);
+    assert!(styles.iter().all(|s| s.layer <= r.layer) && r.width == 1 && r.rgb == (0, 0, 0));
+}
+
+#[test]
+fn decimation_keeps_every_extreme() {
+    // 10^4 samples of a sine with one spike one sample wide: stride decimation would miss the
+    // spike most of the time; keeping each bucket's extremes cannot.
+    use solidpend::render::report::plot::{MAX_POINTS, decimate};
+    let mut points: Vec<(f64, f64)> = (0..10_000)
+        .map(|k| (k as f64, (k as f64 * 0.01).sin()))
+        .collect();
+    points[4321].1 = 7.0;
+    points[777].1 = -5.0;
+    let kept = decimate(&points);
+    assert!(kept.len() <= MAX_POINTS + 1, "{}", kept.len());
+    assert!(kept.contains(&points[4321]) && kept.contains(&points[777]));
+    assert_eq!(kept.first(), points.first());
+    assert_eq!(kept.last(), points.last());
+    assert!(kept.windows(2).all(|w| w[0].0 < w[1].0), "order kept");
+    // The sine's own peaks survive to within one bucket's travel (bucket = 40 samples).
+    let top = kept
+        .iter()
+        .filter(|p| p.0 != 4321.0)
+        .map(|p| p.1)
+        .fold(f64::MIN, f64::max);
+    assert!(top > (0.01f64 * 20.0).cos(), "{top}");
 }

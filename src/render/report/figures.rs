@@ -7,7 +7,8 @@
 use super::plot::{Curve, Panel, svg};
 use crate::analysis::Analysis;
 use crate::model::Params;
-use crate::spec::{Body, Quantity, ShapeKind, SolverSpec};
+use crate::render::style;
+use crate::spec::{Body, Quantity, ShapeKind, SolverId, SolverSpec};
 
 /// Axis labels of the four quantities (' = d/dt).
 const LABELS: [&str; 4] = ["theta [rad]", "phi [rad]", "theta' [rad/s]", "phi' [rad/s]"];
@@ -34,6 +35,7 @@ fn per_solver(a: &Analysis, f: impl Fn(usize, &[f64; 4]) -> (f64, f64)) -> Vec<C
     a.runs()
         .map(|r| Curve {
             name: r.id().to_string(),
+            style: style::of(r.id()),
             points: r
                 .trajectory
                 .states
@@ -85,6 +87,7 @@ fn errors(a: &Analysis) -> String {
                 .iter()
                 .map(|c| Curve {
                     name: c.run.id().to_string(),
+                    style: style::of(c.run.id()),
                     points: c
                         .run
                         .trajectory
@@ -99,7 +102,11 @@ fn errors(a: &Analysis) -> String {
             let mut p = Panel::new(
                 &format!("|{} - reference|", Quantity::ALL[q]),
                 "tau",
-                LABELS[q],
+                &format!(
+                    "|{} - reference| [{}]",
+                    Quantity::ALL[q],
+                    Quantity::ALL[q].unit()
+                ),
                 curves,
             );
             p.log_y = true;
@@ -110,8 +117,9 @@ fn errors(a: &Analysis) -> String {
 }
 
 fn diagnostics(a: &Analysis) -> Option<String> {
-    let curve = |name: String, t: &[f64], values: &mut dyn Iterator<Item = f64>| Curve {
-        name,
+    let curve = |id: SolverId, t: &[f64], values: &mut dyn Iterator<Item = f64>| Curve {
+        name: id.to_string(),
+        style: style::of(id),
         points: t.iter().zip(values).map(|(&t, v)| (tau(a, t), v)).collect(),
     };
     let column =
@@ -120,11 +128,7 @@ fn diagnostics(a: &Analysis) -> Option<String> {
                 .filter(|r| matches!(r.spec, SolverSpec::Engine(_)) == engine)
                 .filter_map(|r| {
                     let values = pick(&r.trajectory.diagnostics)?;
-                    Some(curve(
-                        r.id().to_string(),
-                        &r.trajectory.t,
-                        &mut values.iter().copied(),
-                    ))
+                    Some(curve(r.id(), &r.trajectory.t, &mut values.iter().copied()))
                 })
                 .collect()
         };
@@ -146,7 +150,7 @@ fn diagnostics(a: &Analysis) -> Option<String> {
             let model = model?;
             matches!(c.run.spec, SolverSpec::Engine(_)).then(|| {
                 curve(
-                    c.run.id().to_string(),
+                    c.run.id(),
                     &c.run.trajectory.t,
                     &mut own.iter().zip(model).map(|(e, m)| e - m),
                 )
@@ -239,18 +243,22 @@ fn setup(a: &Analysis) -> String {
         Curve {
             name: "anchor path (ellipse)".into(),
             points: ellipse,
+            style: style::plain(0),
         },
         Curve {
             name: "string O1-O2".into(),
             points: vec![(o1[0], o1[1]), (o2[0], o2[1])],
+            style: style::plain(1),
         },
         Curve {
             name: "body".into(),
             points: outline(p, &sc.body, o2, x0[1]),
+            style: style::plain(2),
         },
         Curve {
             name: "O2 to C".into(),
             points: vec![(o2[0], o2[1]), c],
+            style: style::plain(3),
         },
     ];
     let mut panel = Panel::new("setup at t = 0, to scale (Y up)", "x [m]", "y [m]", curves);

@@ -6,10 +6,9 @@
 
 use std::fmt::Write as _;
 
-use super::plot::colour;
 use super::{CONVERGENCE, NO_CHECKS, RELATIVE, check_table, tables, verdict};
 use crate::analysis::Analysis;
-use crate::render::xml;
+use crate::render::{style, xml};
 
 /// At most this many animation frames are embedded.
 const MAX_FRAMES: usize = 600;
@@ -93,11 +92,13 @@ fn animation(a: &Analysis) -> String {
             .join(","),
     );
     data.push_str("],\"solvers\":[");
-    let solvers: Vec<String> = a
-        .runs()
-        .enumerate()
-        .map(|(i, r)| {
-            let c = colour(i);
+    // Drawn in the figures' layer order, so the reference comes last, on top.
+    let mut runs: Vec<_> = a.runs().collect();
+    runs.sort_by_key(|r| style::of(r.id()).layer);
+    let solvers: Vec<String> = runs
+        .iter()
+        .map(|r| {
+            let st = style::of(r.id());
             let series = |q: usize| {
                 frames
                     .iter()
@@ -106,11 +107,11 @@ fn animation(a: &Analysis) -> String {
                     .join(",")
             };
             format!(
-                "{{\"id\":\"{}\",\"colour\":\"rgb({},{},{})\",\"th\":[{}],\"ph\":[{}]}}",
+                "{{\"id\":\"{}\",\"colour\":\"{}\",\"width\":{},\"dash\":[{}],\"th\":[{}],\"ph\":[{}]}}",
                 r.id(),
-                c.0,
-                c.1,
-                c.2,
+                st.css(),
+                st.width,
+                st.dash.unwrap_or("").replace(' ', ","),
                 series(0),
                 series(1)
             )
@@ -153,9 +154,9 @@ const ANIMATION_JS: &str = r#"(function () {
       var x2 = x1 + D.l * Math.sin(th), y2 = y1 - D.l * Math.cos(th);
       var x3 = x2 + 2 * D.h * Math.sin(ph), y3 = y2 - 2 * D.h * Math.cos(ph);
       var a = px(x1, y1), b = px(x2, y2), c = px(x3, y3);
-      ctx.strokeStyle = s.colour; ctx.lineWidth = 2;
+      ctx.strokeStyle = s.colour; ctx.lineWidth = s.width; ctx.setLineDash(s.dash);
       ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.lineTo(c[0], c[1]); ctx.stroke();
-      ctx.fillStyle = s.colour; ctx.fillText(s.id, 10, 16 + 14 * i);
+      ctx.setLineDash([]); ctx.fillStyle = s.colour; ctx.fillText(s.id, 10, 16 + 14 * i);
     });
     clock.textContent = 't = ' + t.toFixed(2) + ' s, angles x' + gain.toFixed(0);
   }

@@ -1,20 +1,28 @@
 //! Line charts as SVG through plotters (SVG backend only, no system fonts: text is written as
-//! SVG `<text>` and laid out with plotters' built-in estimate). Log axes are drawn as log10 of
-//! the values on linear axes, labelled so. Every series gets its own colour, odd ones dashed,
-//! so coinciding curves stay visible, and a legend entry.
+//! SVG `<text>` and laid out with plotters' built-in estimate).
 //!
-//! A dashed curve is one `<polyline>` with `stroke-dasharray`, not plotters' dashed series
-//! (which writes a polyline per dash and made the figures several times larger): plotters
-//! has no dash attribute, so every curve is drawn solid and [`svg`] then marks the strokes of
-//! the dashed colours. That is exact because a colour belongs to one curve in a figure, and
-//! its legend sample is dashed too.
+//! - Every curve carries its [`Style`]; curves are drawn in increasing layer, so the thin
+//!   reference lies on top of whatever coincides with it.
+//! - One legend per figure, in a strip beside the panels, never over the data.
+//! - A log panel plots |value| on decades: ticks at whole powers of ten, labelled `1e-k`;
+//!   exact zeros (a difference at t = 0) are left out rather than drawn at a floor.
+//! - Linear ticks are plain decimals with as many digits as the tick spacing needs.
+//! - Curves are decimated to at most [`MAX_POINTS`] points keeping each bucket's extremes, so
+//!   no peak a reader could see is lost.
+//! - A dashed curve is one `<polyline>` with `stroke-dasharray`: plotters has no dash
+//!   attribute (its dashed series writes a polyline per dash), so every curve is drawn solid
+//!   and [`svg`] then marks the strokes of the dashed colours. That is exact because every
+//!   style's colour is unique, and the legend samples come out dashed too.
 
 use plotters::prelude::*;
+
+use crate::render::style::Style;
 
 /// One curve.
 pub struct Curve {
     pub name: String,
     pub points: Vec<(f64, f64)>,
+    pub style: Style,
 }
 
 /// One chart.
@@ -23,7 +31,9 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub curves: Vec<Curve>,
+    /// Plot |y| on decades.
     pub log_y: bool,
+    /// Plot x on decades (x > 0).
     pub log_x: bool,
     /// A horizontal reference line (for example T = 0), in data units.
     pub hline: Option<f64>,
@@ -46,58 +56,80 @@ impl Panel {
     }
 }
 
-/// A colour per series index (distinct for the first ten).
-pub fn colour(i: usize) -> RGBColor {
-    const PALETTE: [RGBColor; 10] = [
-        RGBColor(0, 0, 0),
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(255, 127, 14),
-        RGBColor(148, 103, 189),
-        RGBColor(140, 86, 75),
-        RGBColor(227, 119, 194),
-        RGBColor(127, 127, 127),
-        RGBColor(23, 190, 207),
-    ];
-    PALETTE[i % PALETTE.len()]
-}
+/// Curves are decimated to at most this many points, the extremes of each bucket kept: a
+/// panel is about 500 px wide, so 2 points per px-pair leave every visible peak in place.
+pub const MAX_POINTS: usize = 500;
 
-/// Curves are thinned to at most this many points (every k-th sample, the last kept), which
-/// keeps the figures light while every oscillation of a 10-period run stays resolved.
-const MAX_POINTS: usize = 400;
+/// A log panel spans at most this many decades below its largest value: below that, a
+/// difference is round-off of the quantity, not information.
+const MAX_DECADES: f64 = 14.0;
 
-/// Floors |v| at this before taking log10 (an exact zero error).
-const LOG_FLOOR: f64 = 1e-17;
+/// Width of the legend strip beside the panels, px.
+const LEGEND_WIDTH: u32 = 190;
 
-fn transform(v: f64, log: bool) -> f64 {
-    if log {
-        v.abs().max(LOG_FLOOR).log10()
-    } else {
-        v
-    }
-}
-
-/// The dash pattern of the dashed curves (px on, px off).
-const DASH: &str = "10 6";
-
-fn is_dashed(i: usize) -> bool {
-    i % 2 == 1
-}
-
-/// The panels laid out `cols` per row in one SVG of `size` pixels.
+/// The panels laid out `cols` per row in one SVG of `size` pixels (the legend strip
+/// included).
 pub fn svg(panels: &[Panel], cols: usize, size: (u32, u32)) -> String {
     let mut out = solid_svg(panels, cols, size);
-    let most = panels.iter().map(|p| p.curves.len()).max().unwrap_or(0);
-    for i in (0..most).filter(|&i| is_dashed(i)) {
-        let c = colour(i);
-        let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
-        out = out.replace(
-            &format!("{stroke} stroke-width="),
-            &format!("{stroke} stroke-dasharray=\"{DASH}\" stroke-width="),
-        );
+    let mut seen: Vec<Style> = Vec::new();
+    for c in panels.iter().flat_map(|p| &p.curves) {
+        if let Some(dash) = c.style.dash
+            && !seen.contains(&c.style)
+        {
+            seen.push(c.style);
+            let stroke = format!("stroke=\"{}\"", c.style.hex());
+            out = out.replace(
+                &format!("{stroke} stroke-width="),
+                &format!("{stroke} stroke-dasharray=\"{dash}\" stroke-width="),
+            );
+        }
     }
     out
+}
+
+/// Keeps at most [`MAX_POINTS`] of `points`: per bucket of consecutive points, the one with
+/// the smallest and the one with the largest y, in their order, plus the last point.
+pub fn decimate(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    if points.len() <= MAX_POINTS {
+        return points.to_vec();
+    }
+    let bucket = points.len().div_ceil(MAX_POINTS / 2);
+    let mut out = Vec::with_capacity(MAX_POINTS + 1);
+    for chunk in points.chunks(bucket) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = i;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = i;
+            }
+        }
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    if out.last() != points.last() {
+        out.push(*points.last().expect("non-empty"));
+    }
+    out
+}
+
+/// A tick label for a linear axis whose ticks are about `step` apart and whose largest
+/// |value| is `scale`: plain decimals with the digits the step needs, or, on an axis of very
+/// large or small values, mantissa and exponent; one format for the whole axis.
+fn tick(v: f64, step: f64, scale: f64) -> String {
+    if v.abs() < 1e-9 * step.abs() {
+        return "0".into();
+    }
+    if !(1e-3..1e5).contains(&scale) {
+        let digits = ((scale / step.abs()).log10().ceil().max(1.0) as usize).min(4);
+        return format!("{v:.digits$e}");
+    }
+    let decimals = (-(step.abs().log10().floor()) as i32).max(0) as usize;
+    format!("{v:.decimals$}")
 }
 
 fn solid_svg(panels: &[Panel], cols: usize, size: (u32, u32)) -> String {
@@ -105,31 +137,62 @@ fn solid_svg(panels: &[Panel], cols: usize, size: (u32, u32)) -> String {
     {
         let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
         root.fill(&WHITE).expect("drawing to a string");
+        let (plots, legend) = root.split_horizontally(size.0 - LEGEND_WIDTH);
         let rows = panels.len().div_ceil(cols);
-        let areas = root.split_evenly((rows, cols));
+        let areas = plots.split_evenly((rows, cols));
         for (panel, area) in panels.iter().zip(areas) {
             draw(panel, &area);
         }
+        draw_legend(panels, &legend);
         root.present().expect("drawing to a string");
     }
     out
 }
 
+/// One entry per distinct curve name, in the order the panels first list them.
+fn draw_legend<DB: DrawingBackend>(
+    panels: &[Panel],
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) {
+    let mut entries: Vec<(&str, Style)> = Vec::new();
+    for c in panels.iter().flat_map(|p| &p.curves) {
+        if !entries.iter().any(|(n, _)| *n == c.name) {
+            entries.push((&c.name, c.style));
+        }
+    }
+    for (i, (name, style)) in entries.iter().enumerate() {
+        let y = 40 + 20 * i as i32;
+        let colour = RGBColor(style.rgb.0, style.rgb.1, style.rgb.2);
+        area.draw(&PathElement::new(
+            [(8, y), (44, y)],
+            colour.stroke_width(style.width.max(2)),
+        ))
+        .expect("drawing to a string");
+        area.draw(&Text::new(
+            name.to_string(),
+            (52, y - 6),
+            ("sans-serif", 13).into_font().color(&BLACK),
+        ))
+        .expect("drawing to a string");
+    }
+}
+
 fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coord::Shift>) {
-    let pts: Vec<Vec<(f64, f64)>> = panel
-        .curves
+    let transform = |v: f64, log: bool| if log { v.abs().log10() } else { v };
+    let keep = |v: f64, log: bool| !log || v != 0.0;
+    let mut order: Vec<&Curve> = panel.curves.iter().collect();
+    order.sort_by_key(|c| c.style.layer);
+    let pts: Vec<Vec<(f64, f64)>> = order
         .iter()
         .map(|c| {
-            let stride = c.points.len().div_ceil(MAX_POINTS).max(1);
-            let last = c.points.len().saturating_sub(1);
-            c.points
+            let shown: Vec<(f64, f64)> = c
+                .points
                 .iter()
-                .enumerate()
-                .filter(|(k, _)| k % stride == 0 || *k == last)
-                .map(|(_, p)| p)
+                .filter(|&&(x, y)| keep(x, panel.log_x) && keep(y, panel.log_y))
                 .map(|&(x, y)| (transform(x, panel.log_x), transform(y, panel.log_y)))
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .collect()
+                .collect();
+            decimate(&shown)
         })
         .collect();
     let all = pts.iter().flatten();
@@ -149,6 +212,10 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
     if !x0.is_finite() {
         (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
     }
+    if panel.log_y {
+        y0 = y0.max(y1 - MAX_DECADES).floor();
+        y1 = y1.ceil().max(y0 + 1.0);
+    }
     let pad = |a: f64, b: f64| {
         let d = if b > a {
             0.05 * (b - a)
@@ -157,8 +224,12 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
         };
         (a - d, b + d)
     };
-    let (x0, x1) = pad(x0, x1);
-    let (mut y0, mut y1) = pad(y0, y1);
+    let (x0, x1) = if panel.log_x {
+        (x0.floor(), x1.ceil().max(x0.floor() + 1.0))
+    } else {
+        pad(x0, x1)
+    };
+    let (mut y0, mut y1) = if panel.log_y { (y0, y1) } else { pad(y0, y1) };
     if panel.equal_aspect {
         let (w, h) = area.dim_in_pixel();
         let (w, h) = (
@@ -171,27 +242,32 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
             (y0, y1) = (mid - 0.5 * need, mid + 0.5 * need);
         }
     }
-    let label = |s: &str, log: bool| {
-        if log {
-            format!("log10 {s}")
-        } else {
-            s.to_string()
-        }
-    };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 16))
         .margin(8)
         .x_label_area_size(36)
-        .y_label_area_size(60)
+        .y_label_area_size(64)
         .build_cartesian_2d(x0..x1, y0..y1)
         .expect("valid ranges");
+    let (x_step, y_step) = ((x1 - x0) / 6.0, (y1 - y0) / 6.0);
+    let (x_scale, y_scale) = (x0.abs().max(x1.abs()), y0.abs().max(y1.abs()));
+    let x_fmt = move |v: &f64| decade_or(*v, panel.log_x, x_step, x_scale);
+    let y_fmt = move |v: &f64| decade_or(*v, panel.log_y, y_step, y_scale);
+    let label = |s: &str, log: bool| {
+        if log {
+            format!("{s} (log scale)")
+        } else {
+            s.to_string()
+        }
+    };
     chart
         .configure_mesh()
         .x_desc(label(&panel.x_label, panel.log_x))
         .y_desc(label(&panel.y_label, panel.log_y))
-        .x_labels(6)
-        .y_labels(6)
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .draw()
         .expect("drawing to a string");
     if let Some(h) = panel.hline {
@@ -202,23 +278,23 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
             ))
             .expect("drawing to a string");
     }
-    for (i, (curve, pts)) in panel.curves.iter().zip(pts).enumerate() {
-        let style = colour(i).stroke_width(2);
+    for (curve, pts) in order.iter().zip(pts) {
+        let s = curve.style;
+        let colour = RGBColor(s.rgb.0, s.rgb.1, s.rgb.2);
         chart
-            .draw_series(LineSeries::new(pts, style))
-            .expect("drawing to a string")
-            .label(curve.name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new([(x, y), (x + 18, y)], colour(i).stroke_width(2))
-            });
-    }
-    if !panel.curves.is_empty() {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 12))
-            .draw()
+            .draw_series(LineSeries::new(pts, colour.stroke_width(s.width)))
             .expect("drawing to a string");
+    }
+}
+
+/// A tick label: `1ek` at whole decades of a log axis (nothing between them), else [`tick`].
+fn decade_or(v: f64, log: bool, step: f64, scale: f64) -> String {
+    if !log {
+        return tick(v, step, scale);
+    }
+    if (v - v.round()).abs() < 1e-6 {
+        format!("1e{}", v.round() as i64)
+    } else {
+        String::new()
     }
 }
