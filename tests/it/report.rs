@@ -11,7 +11,7 @@ use quick_xml::reader::Reader;
 
 use solidpend::analysis;
 use solidpend::render::{style, tables};
-use solidpend::spec::SolverId;
+use solidpend::spec::{Quantity, SolverId};
 
 use crate::helpers::shipped;
 
@@ -126,7 +126,12 @@ fn slow_a_report_with_every_solver() {
         md.contains("- series-printed disagrees with the exact equations"),
         "{md}"
     );
-    assert!(md.contains("which is why it saw agreement"), "{md}");
+    // In theta the paper's ODE and its printed series are closer to each other than to the
+    // physics; in phi they are not (7.47e-3 apart, the series 2.05e-3 from the physics).
+    assert!(
+        md.contains("closer to each other than to the physics in theta only"),
+        "{md}"
+    );
     assert!(folder.join("diagnostics.svg").exists());
 }
 
@@ -363,4 +368,74 @@ fn decimation_keeps_every_extreme() {
         .map(|p| p.1)
         .fold(f64::MIN, f64::max);
     assert!(top > (0.01f64 * 20.0).cos(), "{top}");
+}
+
+#[test]
+fn a_verdict_claims_agreement_only_below_its_threshold() {
+    use solidpend::render::report::verdict::{AGREES, DISAGREES, word};
+    for k in -80..=20 {
+        let rel = 10f64.powf(k as f64 / 10.0);
+        let w = word(rel);
+        assert_eq!(w.starts_with("agrees"), rel < AGREES, "{rel}: {w}");
+        assert_eq!(w.starts_with("disagrees"), rel >= DISAGREES, "{rel}: {w}");
+    }
+    // And in the reports: a solver said to agree has every quantity within the threshold.
+    let a = analysis::execute(
+        analysis::prepare(shipped("moderate"), None).unwrap(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let sentences = solidpend::render::report::verdict::sentences(&a);
+    for c in &a.compared {
+        let worst = Quantity::ALL
+            .iter()
+            .map(|&q| c.error.get(q).relative)
+            .fold(0.0_f64, f64::max);
+        let line = sentences
+            .iter()
+            .find(|s| s.starts_with(&format!("{} ", c.run.id())))
+            .unwrap();
+        assert_eq!(line.contains(" agrees with"), worst < AGREES, "{line}");
+    }
+}
+
+#[test]
+fn the_paper_pair_sentence_is_true_for_both_angles() {
+    use solidpend::render::report::verdict::paper_pair_sentence;
+    let values = [1e-4, 1e-3, 1e-2];
+    let mut cases = 0;
+    for &(d0, o0, s0) in &triples(&values) {
+        for &(d1, o1, s1) in &triples(&values) {
+            let angles = [(Quantity::Theta, d0, o0, s0), (Quantity::Phi, d1, o1, s1)];
+            let s = paper_pair_sentence(&angles);
+            let closer = [d0 < o0 && d0 < s0, d1 < o1 && d1 < s1];
+            let expected = match closer {
+                [true, true] => "closer to each other than to the physics: ",
+                [true, false] => "closer to each other than to the physics in theta only",
+                [false, true] => "closer to each other than to the physics in phi only",
+                [false, false] => "no closer to each other than to the physics",
+            };
+            assert!(s.contains(expected), "{closer:?}: {s}");
+            // The conclusion is drawn only when it holds for both angles.
+            assert_eq!(
+                s.contains("why it saw agreement"),
+                closer == [true, true],
+                "{s}"
+            );
+            cases += 1;
+        }
+    }
+    assert_eq!(cases, 729);
+}
+
+fn triples(v: &[f64]) -> Vec<(f64, f64, f64)> {
+    let mut out = Vec::new();
+    for &a in v {
+        for &b in v {
+            for &c in v {
+                out.push((a, b, c));
+            }
+        }
+    }
+    out
 }

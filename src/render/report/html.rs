@@ -29,7 +29,11 @@ pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
     if let Some(d) = &sc.description {
         let _ = writeln!(s, "<p>{}</p>", xml(d));
     }
-    s.push_str("<h2>Verdict</h2>\n<ul>\n");
+    let _ = writeln!(
+        s,
+        "<h2>Verdict</h2>\n<p>{}</p>\n<ul>",
+        xml(verdict::THRESHOLDS)
+    );
     for v in verdict::sentences(a) {
         let _ = writeln!(s, "<li>{}</li>", xml(&v));
     }

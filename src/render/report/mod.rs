@@ -60,7 +60,7 @@ fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
     if let Some(d) = &sc.description {
         let _ = writeln!(s, "{d}\n");
     }
-    s.push_str("## Verdict\n\n");
+    let _ = write!(s, "## Verdict\n\n{}\n\n", verdict::THRESHOLDS);
     for v in verdict::sentences(a) {
         let _ = writeln!(s, "- {v}");
     }

@@ -12,12 +12,32 @@ pub const AGREES: f64 = 1e-3;
 /// Relative max error above which a solver "disagrees" (between: "approximates").
 pub const DISAGREES: f64 = 5e-2;
 
-/// The larger of the theta and phi errors relative to their amplitudes, and which it was.
+/// The thresholds, as the report states them.
+pub const THRESHOLDS: &str = "A solver agrees with the exact equations when its max-abs error in every one of theta, \
+    phi, theta' and phi' is below 1e-3 of the reference's amplitude of that quantity, \
+    approximates them below 5e-2, and disagrees above; the sentence names the quantity that \
+    decided.";
+
+/// The verdict's word for a worst relative error `rel`.
+pub fn word(rel: f64) -> &'static str {
+    if rel < AGREES {
+        "agrees with the exact equations"
+    } else if rel < DISAGREES {
+        "approximates the exact equations"
+    } else {
+        "disagrees with the exact equations"
+    }
+}
+
+/// The largest error relative to its amplitude over all four quantities, and which it was:
+/// rates are judged as well as angles.
 fn worst_relative(c: &Compared) -> (f64, Quantity) {
-    Quantity::ANGLES
+    Quantity::ALL
         .iter()
         .map(|&q| (c.error.get(q).relative, q))
-        .fold((0.0, Quantity::Theta), |a, b| if b.0 > a.0 { b } else { a })
+        .fold((0.0, Quantity::Theta), |a, b| {
+            if b.0 > a.0 || b.0.is_nan() { b } else { a }
+        })
 }
 
 /// The verdict's sentences.
@@ -30,20 +50,16 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
             .map(|s| format!(" {}", convergence_sentence(c.run.id(), s)))
             .unwrap_or_default();
         let (rel, q) = worst_relative(c);
-        let word = if rel < AGREES {
-            "agrees with the exact equations"
-        } else if rel < DISAGREES {
-            "approximates the exact equations"
-        } else {
-            "disagrees with the exact equations"
-        };
         out.push(format!(
-            "{} {word}: max error {} rad in theta and {} rad in phi ({} of the {q} amplitude {} rad).{convergence}",
+            "{} {}: max error {} rad in theta and {} rad in phi; worst relative to its amplitude \
+             is {q}, {} of {} {}.{convergence}",
             c.run.id(),
+            word(rel),
             sig(c.error.get(Quantity::Theta).max_abs),
             sig(c.error.get(Quantity::Phi).max_abs),
             sig(rel),
-            sig(a.amplitudes[q.index()])
+            sig(a.amplitudes[q.index()]),
+            q.unit()
         ));
     }
     if let (Some(d), Some(ode), Some(series)) = (
@@ -51,15 +67,15 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
         a.find(SolverId::PaperOde),
         a.find(SolverId::SeriesPrinted),
     ) {
-        out.push(format!(
-            "The paper's own ODE and its printed series differ by {} rad in theta and {} rad in \
-             phi, while they are {} and {} rad from the physics in theta: the paper compared its \
-             series with its own equations, which is why it saw agreement.",
-            sig(d.get(Quantity::Theta).max_abs),
-            sig(d.get(Quantity::Phi).max_abs),
-            sig(ode.error.get(Quantity::Theta).max_abs),
-            sig(series.error.get(Quantity::Theta).max_abs)
-        ));
+        let angles = Quantity::ANGLES.map(|q| {
+            (
+                q,
+                d.get(q).max_abs,
+                ode.error.get(q).max_abs,
+                series.error.get(q).max_abs,
+            )
+        });
+        out.push(paper_pair_sentence(&angles));
     }
     if a.orbit.is_none()
         && a.compared
@@ -73,6 +89,47 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
         );
     }
     out
+}
+
+/// How the paper's own ODE and its printed series compare with each other and with the
+/// physics, per angle: (quantity, |ode - series|, ode's error, series' error), all max-abs.
+/// The sentence claims they are closer to each other than to the physics only for the angles
+/// where that holds (in both errors), and draws the conclusion only when it holds for both.
+pub fn paper_pair_sentence(angles: &[(Quantity, f64, f64, f64)]) -> String {
+    let part = |&(q, d, ode, series): &(Quantity, f64, f64, f64)| {
+        format!(
+            "in {q} they differ by {} rad from each other and are {} (ODE) and {} (series) rad \
+             from the physics",
+            sig(d),
+            sig(ode),
+            sig(series)
+        )
+    };
+    let closer: Vec<Quantity> = angles
+        .iter()
+        .filter(|(_, d, ode, series)| d < ode && d < series)
+        .map(|a| a.0)
+        .collect();
+    let parts = angles.iter().map(part).collect::<Vec<_>>().join("; ");
+    if closer.len() == angles.len() {
+        format!(
+            "The paper's own ODE and its printed series are closer to each other than to the \
+             physics: {parts}. The paper compared its series with its own equations, which is \
+             why it saw agreement."
+        )
+    } else if closer.is_empty() {
+        format!(
+            "The paper's own ODE and its printed series are no closer to each other than to the \
+             physics: {parts}."
+        )
+    } else {
+        let names: Vec<String> = closer.iter().map(|q| q.to_string()).collect();
+        format!(
+            "The paper's own ODE and its printed series are closer to each other than to the \
+             physics in {} only: {parts}.",
+            names.join(" and ")
+        )
+    }
 }
 
 /// What a convergence study found, in one sentence with its numbers.
