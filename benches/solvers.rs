@@ -73,7 +73,7 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("report");
     group.sample_size(10);
     group.bench_function("render paper-h200, all solvers", |b| {
-        b.iter(|| solidpend::render::report::render(&outcome))
+        b.iter(|| solidpend::render::report::render(&outcome, &[]))
     });
     group.finish();
 

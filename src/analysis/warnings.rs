@@ -36,7 +36,7 @@ pub struct Warning {
 
 /// Every warning that follows from the scenario itself: the model's and its series'.
 pub fn scenario_warnings(sc: &Scenario) -> Vec<Warning> {
-    let mut out = model_warnings(&sc.params, &sc.groups);
+    let mut out = model_warnings(&sc.params, &sc.groups, sc.time.duration_s());
     out.extend(series_warnings(&sc.params, &sc.groups, &sc.series_specs()));
     out
 }
@@ -124,8 +124,12 @@ pub fn series_warnings(p: &Params, gr: &Groups, specs: &[SeriesSpec]) -> Vec<War
     out
 }
 
-/// Warnings that follow from the parameters alone.
-pub fn model_warnings(p: &Params, gr: &Groups) -> Vec<Warning> {
+fn sc_duration_tau(p: &Params, duration_s: f64) -> f64 {
+    p.omega * duration_s
+}
+
+/// Warnings that follow from the parameters and the run's length (s) alone.
+pub fn model_warnings(p: &Params, gr: &Groups, duration_s: f64) -> Vec<Warning> {
     let mut out = Vec::new();
     for (mode, nu) in [("slow", gr.nu_slow), ("fast", gr.nu_fast)] {
         for n in 1..=3 {
@@ -158,6 +162,17 @@ pub fn model_warnings(p: &Params, gr: &Groups) -> Vec<Warning> {
                 }
             }
         }
+    }
+    let run_tau = sc_duration_tau(p, duration_s);
+    let slow_period_tau = std::f64::consts::TAU / gr.nu_slow;
+    if run_tau < slow_period_tau {
+        out.push(Warning {
+            code: "run-shorter-than-slow-period",
+            message: format!(
+                "the run lasts {run_tau:.1} in tau, shorter than one period of the slow mode \
+                 ({slow_period_tau:.1}): a comparison over it does not see a whole slow oscillation"
+            ),
+        });
     }
     if gr.mu > MU_WARN {
         out.push(Warning {

@@ -47,7 +47,8 @@ pub fn scenario_files(analysis: &Analysis, invocation: &Invocation) -> Vec<(Stri
     }
     files.push(("summary.json".into(), summary::render(analysis)));
     files.push((RUN_FILE.into(), summary::run(analysis, invocation)));
-    files.extend(report::render(analysis));
+    let data: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+    files.extend(report::render(analysis, &data));
     files
 }
 

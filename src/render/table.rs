@@ -72,24 +72,25 @@ impl Table {
         s
     }
 
-    /// An HTML table (XML-escaped; classes on cells that have one).
+    /// An HTML table (XML-escaped; classes on cells that have one, and `text` on the cells
+    /// of text columns, which the report's style aligns left).
     pub fn html(&self) -> String {
+        let numeric = self.numeric_columns();
         let mut s = String::from("<table>\n<tr>");
-        for h in &self.header {
-            let _ = write!(s, "<th>{}</th>", xml(h));
+        for (h, &num) in self.header.iter().zip(&numeric) {
+            let align = if num { "" } else { " class=\"text\"" };
+            let _ = write!(s, "<th{align}>{}</th>", xml(h));
         }
         s.push_str("</tr>\n");
         for row in &self.rows {
             s.push_str("<tr>");
-            for c in row {
-                match c.class {
-                    Some(class) => {
-                        let _ = write!(s, "<td class=\"{class}\">{}</td>", xml(&c.text));
-                    }
-                    None => {
-                        let _ = write!(s, "<td>{}</td>", xml(&c.text));
-                    }
-                }
+            for (c, &num) in row.iter().zip(&numeric) {
+                let class = match (c.class, num) {
+                    (Some(class), _) => format!(" class=\"{class}\""),
+                    (None, false) => " class=\"text\"".into(),
+                    (None, true) => String::new(),
+                };
+                let _ = write!(s, "<td{class}>{}</td>", xml(&c.text));
             }
             s.push_str("</tr>\n");
         }
@@ -97,17 +98,22 @@ impl Table {
         s
     }
 
-    /// Plain text with columns padded to their widest cell, `indent` before each line: text
-    /// columns left-aligned, numeric ones (every cell a number or "-") right-aligned.
-    pub fn text(&self, indent: &str) -> String {
-        let numeric: Vec<bool> = (0..self.header.len())
+    /// Whether each column is numeric: every cell a number, "-" or empty.
+    fn numeric_columns(&self) -> Vec<bool> {
+        (0..self.header.len())
             .map(|i| {
                 self.rows.iter().all(|r| {
                     let t = r[i].text.as_str();
                     t == "-" || t.is_empty() || t.parse::<f64>().is_ok()
                 })
             })
-            .collect();
+            .collect()
+    }
+
+    /// Plain text with columns padded to their widest cell, `indent` before each line: text
+    /// columns left-aligned, numeric ones (every cell a number or "-") right-aligned.
+    pub fn text(&self, indent: &str) -> String {
+        let numeric = self.numeric_columns();
         let widths: Vec<usize> = (0..self.header.len())
             .map(|i| {
                 self.rows

@@ -4,38 +4,133 @@
 use super::sig;
 use super::table::{Cell, Table};
 use crate::analysis::{Analysis, CheckResult, CheckStatus, Finding};
-use crate::spec::Quantity;
+use crate::spec::{Quantity, SolverSpec};
 
-/// The inputs, derived groups, mode frequencies and resonance distances.
+/// The inputs at full precision (the shortest decimal that reads back to the same number),
+/// then the derived groups, mode frequencies and resonance distances with their definitions
+/// and units.
 pub fn inputs(a: &Analysis) -> Table {
     let sc = &a.scenario;
     let p = &sc.params;
     let g = &sc.groups;
-    let mut t = Table::new(&["quantity", "value"]);
-    let rows = [
-        ("g [m/s^2]", p.g),
-        ("l [m]", p.l),
-        ("h [m]", p.h),
-        ("m [kg]", p.m),
-        ("J [kg m^2]", p.j),
-        ("a [m]", p.a),
-        ("b [m]", p.b),
-        ("w [rad/s]", p.omega),
-        ("eps = h/l", g.eps),
-        ("delta = a/h", g.delta),
-        ("sigma = b/h", g.sigma),
-        ("mu", g.mu),
-        ("gamma", g.gamma),
-        ("omega_n", g.omega_n()),
-        ("Omega", g.big_omega()),
-        ("nu_slow", g.nu_slow),
-        ("nu_fast", g.nu_fast),
-        ("D1", g.resonance[0]),
-        ("D2", g.resonance[1]),
-        ("D3", g.resonance[2]),
+    let mut t = Table::new(&["quantity", "value", "unit", "definition"]);
+    let exact = |v: f64| ryu::Buffer::new().format(v).to_string();
+    let inputs = [
+        ("g", p.g, "m/s^2", "gravity"),
+        ("l", p.l, "m", "string length |O1 O2|"),
+        ("h", p.h, "m", "|O2 C|, string end to centre of mass"),
+        ("m", p.m, "kg", "body mass"),
+        ("J", p.j, "kg m^2", "moment of inertia about C"),
+        (
+            "a",
+            p.a,
+            "m",
+            "horizontal semi-axis of the anchor's ellipse",
+        ),
+        ("b", p.b, "m", "vertical semi-axis"),
+        ("w", p.omega, "rad/s", "the anchor's angular rate"),
     ];
-    for (k, v) in rows {
-        t.row(vec![k.into(), sig(v).into()]);
+    for (k, v, unit, what) in inputs {
+        t.row(vec![k.into(), exact(v).into(), unit.into(), what.into()]);
+    }
+    let groups = [
+        ("eps", g.eps, "h/l: the paper's large parameter"),
+        ("delta", g.delta, "a/h: horizontal forcing"),
+        ("sigma", g.sigma, "b/h: vertical forcing"),
+        ("mu", g.mu, "h^2/(h^2 + J/m), in (0, 1)"),
+        ("gamma", g.gamma, "l^2/(h^2 + J/m) = mu/eps^2"),
+        (
+            "omega_n",
+            g.omega_n(),
+            "sqrt(g/l)/w: string pendulum over forcing frequency",
+        ),
+        (
+            "Omega",
+            g.big_omega(),
+            "sqrt(g h/(h^2 + J/m))/w: body pendulum over forcing",
+        ),
+        ("nu_slow", g.nu_slow, "slow linear mode frequency over w"),
+        ("nu_fast", g.nu_fast, "fast linear mode frequency over w"),
+        (
+            "D1",
+            g.resonance[0],
+            "(omega_n^2 - 1)(Omega^2 - 1) - mu: 0 at resonance with n = 1",
+        ),
+        ("D2", g.resonance[1], "(omega_n^2 - 4)(Omega^2 - 4) - 16 mu"),
+        ("D3", g.resonance[2], "(omega_n^2 - 9)(Omega^2 - 9) - 81 mu"),
+    ];
+    for (k, v, what) in groups {
+        t.row(vec![k.into(), sig(v).into(), "1".into(), what.into()]);
+    }
+    t
+}
+
+/// Every solver's settings.
+pub fn settings(a: &Analysis) -> Table {
+    let mut t = Table::new(&["solver", "kind", "settings"]);
+    for r in a.runs() {
+        let (kind, what) = match r.spec {
+            SolverSpec::Reference(tol) => (
+                "DOP853, adaptive",
+                format!("rtol {:e}, atol {:e}", tol.rtol, tol.atol),
+            ),
+            SolverSpec::FixedStep { dt_s, .. } => ("RK4, fixed step", format!("dt {dt_s:e} s")),
+            SolverSpec::Engine(c) => (
+                "rapier2d engine",
+                format!(
+                    "dt {:e} s, {} substeps, {} string, {} precision",
+                    c.dt_s, c.substeps, c.string, c.precision
+                ),
+            ),
+            SolverSpec::Series(s) => (
+                "closed-form series",
+                match s.variant {
+                    crate::spec::SeriesVariant::SmallForcing => format!("order {}", s.order),
+                    _ => "as in docs/series.md".into(),
+                },
+            ),
+        };
+        t.row(vec![r.id().as_str().into(), kind.into(), what.into()]);
+    }
+    t
+}
+
+/// The state every numerical solver starts from, at full precision, and the periodic orbit's
+/// residual, Newton iterations and Floquet multipliers when it is the start.
+pub fn initial(a: &Analysis) -> Table {
+    let exact = |v: f64| ryu::Buffer::new().format(v).to_string();
+    let mut t = Table::new(&["quantity", "value"]);
+    for q in Quantity::ALL {
+        t.row(vec![
+            format!("{q} [{}]", q.unit()).into(),
+            exact(a.initial[q.index()]).into(),
+        ]);
+    }
+    if let Some(o) = &a.orbit {
+        t.row(vec![
+            "orbit residual".into(),
+            format!("{:.2e}", o.residual).into(),
+        ]);
+        t.row(vec![
+            "Newton iterations".into(),
+            o.iterations.to_string().into(),
+        ]);
+        let m: Vec<String> = o
+            .multipliers
+            .iter()
+            .map(|[re, im]| {
+                format!(
+                    "{re:.6} {} {:.6}i",
+                    if *im < 0.0 { "-" } else { "+" },
+                    im.abs()
+                )
+            })
+            .collect();
+        t.row(vec!["Floquet multipliers".into(), m.join(", ").into()]);
+        t.row(vec![
+            "max |multiplier|".into(),
+            format!("{:.9} ({:?})", o.max_modulus, o.stability).into(),
+        ]);
     }
     t
 }

@@ -261,7 +261,15 @@ fn series_warnings_name_their_cause() {
     );
     assert!(!rod.contains("eq. (25)"), "{rod}");
     // The flywheel (mu = 0.0196) draws no series warning at all.
-    assert!(explain_text(&shipped_text("paper-flywheel")).contains("warnings: none"));
+    // The flywheel is inside every series' domain; its one warning is the run's length (63 tau
+    // against a slow period of 141.9 tau).
+    let flywheel = explain_text(&shipped_text("paper-flywheel"));
+    assert!(!flywheel.contains("warning: series-"), "{flywheel}");
+    assert_eq!(flywheel.matches("warning:").count(), 1, "{flywheel}");
+    assert!(
+        flywheel.contains("shorter than one period of the slow mode"),
+        "{flywheel}"
+    );
     // moderate.toml (eps = 2) is outside the paper's claimed domain.
     let moderate = shipped_text("moderate").replacen(
         "paper-ode = { dt = 1e-3 }\n",

@@ -74,19 +74,30 @@ fn check_report(folder: &Path, solvers: &[&str]) {
     }
     let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
     xml_texts(html.trim_start_matches("<!DOCTYPE html>"));
-    for external in ["href=", "@import", "url(", "<link", "<svg"] {
+    for external in ["@import", "url(", "<link", "<svg"] {
         assert!(
             !html.contains(external),
             "report.html references something external or inlines a figure: {external}"
         );
     }
-    // The only references are the figures beside it, each stored once.
+    // The only references are the figures beside it (each stored once), the other files of
+    // its folder, and its own sections.
     for src in html.split("src=\"").skip(1) {
         let file = &src[..src.find('"').unwrap()];
         assert!(
             !file.contains('/') && file.ends_with(".svg") && folder.join(file).is_file(),
             "report.html references {file}, which is not a figure beside it"
         );
+    }
+    for href in html.split("href=\"").skip(1) {
+        let target = &href[..href.find('"').unwrap()];
+        match target.strip_prefix('#') {
+            Some(id) => assert!(html.contains(&format!("id=\"{id}\"")), "no section {id}"),
+            None => assert!(
+                !target.contains('/') && folder.join(target).is_file(),
+                "report.html links {target}, which is not a file beside it"
+            ),
+        }
     }
     for id in solvers {
         assert!(

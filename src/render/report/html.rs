@@ -6,14 +6,14 @@
 
 use std::fmt::Write as _;
 
-use super::{CONVERGENCE, NO_CHECKS, RELATIVE, check_table, tables, verdict};
+use super::{CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, tables, verdict};
 use crate::analysis::Analysis;
 use crate::render::{style, xml};
 
 /// At most this many animation frames are embedded.
 const MAX_FRAMES: usize = 600;
 
-pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
+pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> String {
     let sc = &a.scenario;
     let mut s = String::new();
     s.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
@@ -21,7 +21,7 @@ pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
     s.push_str(
         "<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#111}\
          table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}\
-         td:first-child,th:first-child{text-align:left}img{max-width:100%;height:auto}\
+         td.text,th.text{text-align:left}img{max-width:100%;height:auto}\
          td.pass{background:#e3f4e3}td.fail{background:#f8d7d7}td.skip{color:#777}\
          @media print{#animation{display:none}}</style>\n</head>\n<body>\n",
     );
@@ -31,13 +31,25 @@ pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
     }
     let _ = writeln!(
         s,
-        "<h2>Verdict</h2>\n<p>{}</p>\n<ul>",
+        "<p>solidpend {}. The command, date and wall times of this run are in \
+         <a href=\"run.json\">run.json</a>.</p>\n<nav><ul>",
+        env!("CARGO_PKG_VERSION")
+    );
+    for (anchor, title) in SECTIONS {
+        if anchor != "convergence" || tables::convergence(a).is_some() {
+            let _ = writeln!(s, "<li><a href=\"#{anchor}\">{title}</a></li>");
+        }
+    }
+    s.push_str("</ul></nav>\n");
+    let _ = writeln!(
+        s,
+        "<h2 id=\"verdict\">Verdict</h2>\n<p>{}</p>\n<ul>",
         xml(verdict::THRESHOLDS)
     );
     for v in verdict::sentences(a) {
         let _ = writeln!(s, "<li>{}</li>", xml(&v));
     }
-    s.push_str("</ul>\n<h2>Inputs and derived groups</h2>\n");
+    s.push_str("</ul>\n<h2 id=\"inputs\">Inputs and derived groups</h2>\n");
     s.push_str(&tables::inputs(a).html());
     s.push_str("<h3>Warnings</h3>\n<ul>\n");
     if a.warnings.is_empty() {
@@ -48,17 +60,23 @@ pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
     }
     let _ = writeln!(
         s,
-        "</ul>\n<h2>Errors against the reference</h2>\n<p>{}</p>",
+        "</ul>\n<h2 id=\"initial\">Initial state and solvers</h2>\n{}{}\n<h2 id=\"errors\">Errors against the reference</h2>\n<p>{}</p>",
+        tables::initial(a).html(),
+        tables::settings(a).html(),
         xml(RELATIVE)
     );
     s.push_str(&tables::errors(a).html());
     if let Some(t) = tables::convergence(a) {
-        let _ = writeln!(s, "<h2>Convergence</h2>\n<p>{}</p>", xml(CONVERGENCE));
+        let _ = writeln!(
+            s,
+            "<h2 id=\"convergence\">Convergence</h2>\n<p>{}</p>",
+            xml(CONVERGENCE)
+        );
         s.push_str(&t.html());
     }
-    s.push_str("<h2>Cost</h2>\n");
+    s.push_str("<h2 id=\"cost\">Cost</h2>\n");
     s.push_str(&tables::cost(a).html());
-    s.push_str("<h2>Checks</h2>\n");
+    s.push_str("<h2 id=\"checks\">Checks</h2>\n");
     match check_table(a) {
         Some(t) => s.push_str(&t.html()),
         None => {
@@ -67,14 +85,20 @@ pub fn render(a: &Analysis, figures: &[(String, String)]) -> String {
     }
     s.push_str("<h2>Animation</h2>\n");
     s.push_str(&animation(a));
-    s.push_str("<h2>Figures</h2>\n");
+    s.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for (name, _) in figures {
         let _ = writeln!(
             s,
-            "<figure><figcaption>{name}</figcaption>\n<img src=\"{name}\" alt=\"{name}\"/>\n</figure>",
+            "<figure><img src=\"{name}\" alt=\"{name}\"/>\n<figcaption><a href=\"{name}\">{name}</a>: {}</figcaption>\n</figure>",
+            xml(caption(name)),
             name = xml(name)
         );
     }
+    s.push_str("<h2 id=\"files\">Files</h2>\n<ul>\n");
+    for name in data.iter().chain(figures.iter().map(|(n, _)| n)) {
+        let _ = writeln!(s, "<li><a href=\"{0}\">{0}</a></li>", xml(name));
+    }
+    s.push_str("</ul>\n");
     s.push_str("</body>\n</html>\n");
     s
 }

@@ -15,11 +15,12 @@ use crate::analysis::Analysis;
 
 pub use figures::outline;
 
-/// The report's files: (name, bytes).
-pub fn render(a: &Analysis) -> Vec<(String, Vec<u8>)> {
+/// The report's files: (name, bytes). `data` names the other files of the folder (CSV,
+/// summary.json, run.json), which the report links.
+pub fn render(a: &Analysis, data: &[String]) -> Vec<(String, Vec<u8>)> {
     let figures = figures::all(a);
-    let md = markdown(a, &figures);
-    let html = html::render(a, &figures);
+    let md = markdown(a, &figures, data);
+    let html = html::render(a, &figures, data);
     let mut files: Vec<(String, Vec<u8>)> = figures
         .into_iter()
         .map(|(name, svg)| (name, svg.into_bytes()))
@@ -54,12 +55,63 @@ const CONVERGENCE: &str = "Every fixed-step solver rerun at dt/2, dt/4, ... (the
     within the resolution when even its coarsest level is; and does not converge when the \
     differences between its levels do not shrink.";
 
-fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
+/// The sections, in order: (anchor, title).
+const SECTIONS: [(&str, &str); 9] = [
+    ("verdict", "Verdict"),
+    ("inputs", "Inputs and derived groups"),
+    ("initial", "Initial state and solvers"),
+    ("errors", "Errors against the reference"),
+    ("convergence", "Convergence"),
+    ("cost", "Cost"),
+    ("checks", "Checks"),
+    ("figures", "Figures"),
+    ("files", "Files"),
+];
+
+/// What each figure shows, and which figure of the paper it corresponds to.
+pub fn caption(file: &str) -> &'static str {
+    match file {
+        "setup.svg" => {
+            "The setup at t = 0 in metres (Y up), drawn to scale like the paper's Fig. 1: the anchor's ellipse, the string O1-O2, the body and the line O2-C. Where h is much larger than l, a and b, the string and the ellipse are too small to see at this scale."
+        }
+        "timeseries.svg" => {
+            "theta, phi, theta' and phi' against tau = w t, every solver overlaid: the quantities of the paper's Figs 2-5."
+        }
+        "phase.svg" => {
+            "Phase portraits, theta' against theta and phi' against phi: the paper's Figs 6-11."
+        }
+        "errors.svg" => {
+            "Each solver's |difference| from the reference in each quantity, on decades; exact zeros (at t = 0) are left out."
+        }
+        "diagnostics.svg" => {
+            "The taut-string model's tension at each ODE solver's state (T = 0 marked), the engine's own tension against the model's, the energy-work residual |E - E0 - W|, and the engine's string-length drift."
+        }
+        _ => "",
+    }
+}
+
+fn markdown(a: &Analysis, figures: &[(String, String)], data: &[String]) -> String {
     let sc = &a.scenario;
     let mut s = format!("# solidpend report: {}\n\n", sc.name);
     if let Some(d) = &sc.description {
         let _ = writeln!(s, "{d}\n");
     }
+    let _ = writeln!(
+        s,
+        "solidpend {}. The command, date and wall times of this run are in run.json.\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    for (anchor, title) in SECTIONS {
+        if anchor != "convergence" || tables::convergence(a).is_some() {
+            let _ = writeln!(
+                s,
+                "- [{title}](#{})",
+                title.to_lowercase().replace(' ', "-")
+            );
+            let _ = anchor;
+        }
+    }
+    s.push('\n');
     let _ = write!(s, "## Verdict\n\n{}\n\n", verdict::THRESHOLDS);
     for v in verdict::sentences(a) {
         let _ = writeln!(s, "- {v}");
@@ -73,6 +125,10 @@ fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
     for w in &a.warnings {
         let _ = writeln!(s, "- {}", w.message);
     }
+    s.push_str("\n## Initial state and solvers\n\n");
+    s.push_str(&tables::initial(a).markdown());
+    s.push('\n');
+    s.push_str(&tables::settings(a).markdown());
     let _ = write!(s, "\n## Errors against the reference\n\n{RELATIVE}\n\n");
     s.push_str(&tables::errors(a).markdown());
     if let Some(t) = tables::convergence(a) {
@@ -90,7 +146,11 @@ fn markdown(a: &Analysis, figures: &[(String, String)]) -> String {
     }
     s.push_str("\n## Figures\n\n");
     for (name, _) in figures {
-        let _ = writeln!(s, "![{name}]({name})\n");
+        let _ = writeln!(s, "![{name}]({name})\n\n{name}: {}\n", caption(name));
+    }
+    s.push_str("## Files\n\n");
+    for name in data.iter().chain(figures.iter().map(|(n, _)| n)) {
+        let _ = writeln!(s, "- [{name}]({name})");
     }
     s
 }
