@@ -1,0 +1,169 @@
+//! The reports in a real browser: headless Chromium (Debian's package; `.ci/run` installs it
+//! when it is missing) loads each committed paper report and a freshly written one, runs its
+//! script for four seconds of virtual time, and the test fails on any console message (an
+//! error, a failed load), on an animation clock that did not advance, or on a missing section.
+//! A screenshot of each report is kept under `target/browser/` as a CI artifact.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use assert_cmd::Command as Bin;
+
+/// The flags every run takes: no sandbox (root in CI), no GPU, and no background networking
+/// (this machine reaches no other host, and Chromium would try).
+const FLAGS: &[&str] = &[
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+    // Without it headless Chromium runs a single animation frame under a virtual time budget.
+    "--disable-frame-rate-limit",
+];
+
+/// A Chromium run that exits by itself is waited for this long, then killed by its pid.
+const PATIENCE: Duration = Duration::from_secs(90);
+
+fn chromium() -> PathBuf {
+    let path = std::env::var_os("CHROMIUM")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
+    assert!(
+        path.is_file(),
+        "no Chromium at {}: install Debian's package (apt-get install chromium; .ci/run does) \
+         or set CHROMIUM",
+        path.display()
+    );
+    path
+}
+
+/// Runs Chromium on `page` with `args`; returns (stdout, stderr).
+fn run(page: &Path, args: &[String]) -> (String, String) {
+    let profile = tempfile::tempdir().unwrap();
+    // To files, not pipes: the dumped DOM is larger than a pipe's buffer, and a child blocked
+    // on a full pipe never exits.
+    let (out, err) = (profile.path().join("stdout"), profile.path().join("stderr"));
+    let mut child = Command::new(chromium())
+        .args(FLAGS)
+        .arg(format!(
+            "--user-data-dir={}",
+            profile.path().join("profile").display()
+        ))
+        .args(args)
+        .arg(format!("file://{}", page.display()))
+        .stdout(Stdio::from(std::fs::File::create(&out).unwrap()))
+        .stderr(Stdio::from(std::fs::File::create(&err).unwrap()))
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > PATIENCE {
+            // Stopped by its own pid, never by name.
+            child.kill().unwrap();
+            panic!("Chromium did not finish {} in {PATIENCE:?}", page.display());
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
+    (read(&out), read(&err))
+}
+
+fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
+    let (dom, log) = run(
+        page,
+        &[
+            "--enable-logging=stderr".into(),
+            "--v=0".into(),
+            "--virtual-time-budget=4000".into(),
+            "--dump-dom".into(),
+        ],
+    );
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(
+        console.is_empty(),
+        "{name}: console messages:\n{}",
+        console.join("\n")
+    );
+    for id in sections {
+        assert!(
+            dom.contains(&format!("id=\"{id}\"")),
+            "{name}: no section {id}"
+        );
+    }
+    let clock = dom
+        .split("id=\"clock\">")
+        .nth(1)
+        .and_then(|r| r.split('<').next())
+        .unwrap_or_else(|| panic!("{name}: no animation clock"));
+    let t: f64 = clock
+        .trim_start_matches("t = ")
+        .split(' ')
+        .next()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{name}: clock reads {clock:?}"));
+    eprintln!("{name}: clock {clock:?} after 4 s of virtual time");
+    assert!(
+        t > 0.0,
+        "{name}: the animation's clock did not advance ({clock:?})"
+    );
+    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/browser");
+    std::fs::create_dir_all(&shots).unwrap();
+    let shot = shots.join(format!("{name}.png"));
+    run(
+        page,
+        &[
+            "--window-size=1300,2600".into(),
+            format!("--screenshot={}", shot.display()),
+        ],
+    );
+    assert!(
+        std::fs::metadata(&shot).unwrap().len() > 10_000,
+        "{name}: empty screenshot"
+    );
+}
+
+const SECTIONS: &[&str] = &[
+    "verdict",
+    "inputs",
+    "initial",
+    "errors",
+    "cost",
+    "checks",
+    "animation",
+    "figures",
+    "files",
+];
+
+#[test]
+fn slow_reports_render_in_a_real_browser() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in crate::goldens::SHIPPED_REPORTS {
+        let mut sections = SECTIONS.to_vec();
+        sections.push("convergence");
+        check_in_browser(
+            &root.join(format!("reports/{name}/report.html")),
+            name,
+            &sections,
+        );
+    }
+    // A fresh report of a body given as a shape, written by the binary.
+    let dir = tempfile::tempdir().unwrap();
+    Bin::cargo_bin("solidpend")
+        .unwrap()
+        .arg("run")
+        .arg(root.join("scenarios/plate-shape.toml"))
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .success();
+    check_in_browser(
+        &dir.path().join("plate-shape/report.html"),
+        "plate-shape",
+        SECTIONS,
+    );
+}
