@@ -108,9 +108,22 @@ fn animation(a: &Analysis) -> String {
     let t = &a.reference.trajectory.t;
     let stride = t.len().div_ceil(MAX_FRAMES).max(1);
     let frames: Vec<usize> = (0..t.len()).step_by(stride).collect();
+    // The body's outline in its own frame (O2 at the origin, C at (0, -h) at phi = 0), so
+    // that the animation draws the real solid; the reference's largest angle sets the gain.
+    let body: Vec<String> = super::outline(p, &a.scenario.body, [0.0, 0.0], 0.0)
+        .iter()
+        .map(|(x, y)| format!("[{x:.6e},{y:.6e}]"))
+        .collect();
+    let reference_max = a.amplitudes[0].max(a.amplitudes[1]);
     let mut data = format!(
-        "{{\"l\":{},\"h\":{},\"a\":{},\"b\":{},\"w\":{},\"t\":[",
-        p.l, p.h, p.a, p.b, p.omega
+        "{{\"l\":{},\"h\":{},\"a\":{},\"b\":{},\"w\":{},\"refmax\":{:.6e},\"body\":[{}],\"t\":[",
+        p.l,
+        p.h,
+        p.a,
+        p.b,
+        p.omega,
+        reference_max,
+        body.join(",")
     );
     data.push_str(
         &frames
@@ -153,40 +166,73 @@ fn animation(a: &Analysis) -> String {
 }
 
 /// The animation's controls; `@ANIMATION@` becomes the script.
-const ANIMATION_HTML: &str = "<div id=\"animation\">\n<canvas id=\"anim\" width=\"900\" height=\"520\" style=\"border:1px solid #ccc;max-width:100%\"></canvas><br/>\n\
+const ANIMATION_HTML: &str = "<div id=\"animation\">\n<canvas id=\"anim\" width=\"1200\" height=\"560\" style=\"border:1px solid #ccc;max-width:100%\"></canvas><br/>\n\
          <button id=\"play\" type=\"button\">pause</button>\n\
          <label>speed <select id=\"speed\"><option value=\"0.25\">0.25x</option><option value=\"1\" selected=\"selected\">1x</option>\
          <option value=\"4\">4x</option><option value=\"16\">16x</option></select></label>\n\
+         <input id=\"scrub\" type=\"range\" min=\"0\" value=\"0\" style=\"width:50%\"/>\n\
          <span id=\"clock\"></span>\n\
-         <p>The string O1-O2 and the line O2-C-(2h) of the body, every solver overlaid in its colour; \
-         angles are exaggerated by the factor shown so that small motions are visible.</p>\n</div>\n\
+         <p>Left: the whole pendulum, the string O1-O2 and the body (its outline, or the line O2-C-2h \
+         for a body given by its mass properties), every solver overlaid in its style, the reference \
+         thin and black on top. Right: the same around the anchor, zoomed so that the ellipse and the \
+         string are visible. Angles are exaggerated by the factor shown (set from the reference's \
+         largest angle) so that small motions can be seen; the drag handle scrubs through the run.</p>\n</div>\n\
          <script>/*<![CDATA[*/\n@ANIMATION@\n/*]]>*/</script>\n";
 
 const ANIMATION_JS: &str = r#"(function () {
   var D = __DATA__;
   var cv = document.getElementById('anim'), ctx = cv.getContext('2d');
   var play = document.getElementById('play'), speedSel = document.getElementById('speed');
-  var clock = document.getElementById('clock');
+  var clock = document.getElementById('clock'), scrub = document.getElementById('scrub');
   var n = D.t.length, k = 0, playing = true, acc = 0, last = null;
-  var maxAngle = 0;
-  D.solvers.forEach(function (s) { for (var i = 0; i < n; i++) { maxAngle = Math.max(maxAngle, Math.abs(s.th[i]), Math.abs(s.ph[i])); } });
-  var gain = maxAngle > 0 ? Math.max(1, Math.min(1000, 0.5 / maxAngle)) : 1;
-  var reach = D.l + 2 * D.h + Math.max(D.a, D.b);
-  var scale = Math.min(cv.width / (2.2 * reach), (cv.height - 40) / (1.1 * reach));
-  function px(x, y) { return [cv.width / 2 + x * scale, 20 + (Math.max(D.a, D.b) - y) * scale]; }
+  scrub.max = String(n - 1);
+  var gain = D.refmax > 0 ? Math.max(1, Math.min(1000, 0.3 / D.refmax)) : 1;
+  var half = cv.width / 2;
+  var bodyReach = 0;
+  D.body.forEach(function (q) { bodyReach = Math.max(bodyReach, Math.hypot(q[0], q[1])); });
+  var reach = D.l + bodyReach + Math.max(D.a, D.b);
+  // View 1: everything. View 2: around the anchor, 3 (l + a + b) across.
+  var views = [
+    { x0: 0, s: Math.min(half / (2.2 * reach), (cv.height - 40) / (1.1 * reach)), cy: Math.max(D.a, D.b) },
+    { x0: half, s: Math.min(half, cv.height - 40) / (3 * (D.l + Math.max(D.a, D.b)) + 1e-12), cy: 1.2 * (D.l + Math.max(D.a, D.b)) }
+  ];
+  function px(v, x, y) { return [v.x0 + half / 2 + x * v.s, 30 + (v.cy - y) * v.s]; }
+  function place(v, o2, ph, q) {
+    var c = Math.cos(ph), s = Math.sin(ph);
+    return px(v, o2[0] + c * q[0] - s * q[1], o2[1] + s * q[0] + c * q[1]);
+  }
   function draw() {
     ctx.clearRect(0, 0, cv.width, cv.height);
+    ctx.save(); ctx.strokeStyle = '#ccc'; ctx.beginPath(); ctx.moveTo(half, 0); ctx.lineTo(half, cv.height); ctx.stroke(); ctx.restore();
     var t = D.t[k], x1 = D.a * Math.sin(D.w * t), y1 = -D.b * Math.cos(D.w * t);
-    D.solvers.forEach(function (s, i) {
-      var th = gain * s.th[k], ph = gain * s.ph[k];
-      var x2 = x1 + D.l * Math.sin(th), y2 = y1 - D.l * Math.cos(th);
-      var x3 = x2 + 2 * D.h * Math.sin(ph), y3 = y2 - 2 * D.h * Math.cos(ph);
-      var a = px(x1, y1), b = px(x2, y2), c = px(x3, y3);
-      ctx.strokeStyle = s.colour; ctx.lineWidth = s.width; ctx.setLineDash(s.dash);
-      ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.lineTo(c[0], c[1]); ctx.stroke();
-      ctx.setLineDash([]); ctx.fillStyle = s.colour; ctx.fillText(s.id, 10, 16 + 14 * i);
+    views.forEach(function (v, vi) {
+      ctx.save();
+      ctx.beginPath(); ctx.rect(v.x0, 0, half, cv.height); ctx.clip();
+      ctx.strokeStyle = '#bbb'; ctx.lineWidth = 1; ctx.setLineDash([]); ctx.beginPath();
+      for (var j = 0; j <= 64; j++) {
+        var e = px(v, D.a * Math.sin(j * Math.PI / 32), -D.b * Math.cos(j * Math.PI / 32));
+        if (j === 0) { ctx.moveTo(e[0], e[1]); } else { ctx.lineTo(e[0], e[1]); }
+      }
+      ctx.stroke();
+      D.solvers.forEach(function (s) {
+        var th = gain * s.th[k], ph = gain * s.ph[k];
+        var o2 = [x1 + D.l * Math.sin(th), y1 - D.l * Math.cos(th)];
+        var a = px(v, x1, y1), b = px(v, o2[0], o2[1]);
+        ctx.strokeStyle = s.colour; ctx.lineWidth = s.width; ctx.setLineDash(s.dash);
+        ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
+        D.body.forEach(function (q, j) {
+          var p = place(v, o2, ph, q);
+          if (j === 0) { ctx.moveTo(p[0], p[1]); } else { ctx.lineTo(p[0], p[1]); }
+        });
+        ctx.stroke();
+      });
+      ctx.restore();
     });
-    clock.textContent = 't = ' + t.toFixed(2) + ' s, angles x' + gain.toFixed(0);
+    ctx.setLineDash([]);
+    D.solvers.forEach(function (s, i) { ctx.fillStyle = s.colour; ctx.fillText(s.id, 10, 16 + 14 * i); });
+    ctx.fillStyle = '#000'; ctx.fillText('around the anchor (zoomed)', half + 10, 16);
+    scrub.value = String(k);
+    clock.textContent = 't = ' + t.toFixed(2) + ' s, tau = ' + (D.w * t).toFixed(2) + ', angles x' + gain.toFixed(0);
   }
   function tick(now) {
     if (last !== null && playing) {
@@ -197,5 +243,6 @@ const ANIMATION_JS: &str = r#"(function () {
     last = now; draw(); window.requestAnimationFrame(tick);
   }
   play.addEventListener('click', function () { playing = !playing; play.textContent = playing ? 'pause' : 'play'; });
+  scrub.addEventListener('input', function () { k = parseInt(scrub.value, 10); acc = 0; draw(); });
   window.requestAnimationFrame(tick);
 })();"#;
