@@ -261,7 +261,50 @@ fn setup(a: &Analysis) -> String {
             style: style::plain(3),
         },
     ];
-    let mut panel = Panel::new("setup at t = 0, to scale (Y up)", "x [m]", "y [m]", curves);
-    panel.equal_aspect = true;
-    svg(&[panel], 1, (700, 700))
+    // The downward verticals at O1 and O2, from which theta and phi are measured (Fig. 1).
+    let vertical = |at: [f64; 2]| Curve {
+        name: "downward verticals".into(),
+        points: vec![(at[0], at[1]), (at[0], at[1] - 0.9 * p.l)],
+        style: style::plain(4),
+    };
+    let mut zoomed = curves
+        .iter()
+        .map(|c| Curve {
+            name: c.name.clone(),
+            points: c.points.clone(),
+            style: c.style,
+        })
+        .collect::<Vec<_>>();
+    zoomed.push(vertical(o1));
+    zoomed.push(vertical(o2));
+    let mut overview = Panel::new(
+        "overview at t = 0, to scale (Y up)",
+        "x [m]",
+        "y [m]",
+        curves,
+    );
+    overview.equal_aspect = true;
+    // Around the anchor: a box 3 (l + max(a, b)) across, centred half a string below O1's path.
+    let r = 1.5 * (p.l + p.a.max(p.b));
+    let mut zoom = Panel::new(
+        "around the anchor, to scale (zoomed)",
+        "x [m]",
+        "y [m]",
+        zoomed,
+    );
+    zoom.range = Some((-r, r, -0.5 * p.l - r, -0.5 * p.l + r));
+    zoom.equal_aspect = true;
+    zoom.labels = vec![
+        ("O1".into(), (o1[0] + 0.05 * r, o1[1] + 0.08 * r)),
+        ("O2".into(), (o2[0] + 0.05 * r, o2[1] + 0.02 * r)),
+        (
+            "theta: O1-O2 from the vertical".into(),
+            (o1[0] + 0.08 * r, o1[1] - 0.45 * p.l),
+        ),
+        (
+            "phi: O2-C from the vertical".into(),
+            (o2[0] + 0.08 * r, o2[1] - 0.45 * p.l),
+        ),
+    ];
+    svg(&[overview, zoom], 2, (1300, 650))
 }

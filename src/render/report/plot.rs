@@ -39,6 +39,10 @@ pub struct Panel {
     pub hline: Option<f64>,
     /// Keep one unit on x the same length as one on y (drawings).
     pub equal_aspect: bool,
+    /// Fixed axis ranges (x0, x1, y0, y1) instead of the data's; curves are clipped to them.
+    pub range: Option<(f64, f64, f64, f64)>,
+    /// Text placed at data coordinates.
+    pub labels: Vec<(String, (f64, f64))>,
 }
 
 impl Panel {
@@ -52,8 +56,59 @@ impl Panel {
             log_x: false,
             hline: None,
             equal_aspect: false,
+            range: None,
+            labels: Vec::new(),
         }
     }
+}
+
+/// The pieces of the polyline `points` inside the box (x0, x1, y0, y1), each segment clipped
+/// where it crosses the box (Liang-Barsky).
+pub fn clip(points: &[(f64, f64)], (x0, x1, y0, y1): (f64, f64, f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for w in points.windows(2) {
+        let ((ax, ay), (bx, by)) = (w[0], w[1]);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        let mut inside = true;
+        for (p, q) in [(-dx, ax - x0), (dx, x1 - ax), (-dy, ay - y0), (dy, y1 - ay)] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    inside = false;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+        if !inside || t0 > t1 {
+            if current.len() > 1 {
+                pieces.push(std::mem::take(&mut current));
+            }
+            current.clear();
+            continue;
+        }
+        let (s, e) = ((ax + t0 * dx, ay + t0 * dy), (ax + t1 * dx, ay + t1 * dy));
+        if current.last() != Some(&s) {
+            if current.len() > 1 {
+                pieces.push(std::mem::take(&mut current));
+            }
+            current = vec![s];
+        }
+        current.push(e);
+        if t1 < 1.0 {
+            pieces.push(std::mem::take(&mut current));
+        }
+    }
+    if current.len() > 1 {
+        pieces.push(current);
+    }
+    pieces
 }
 
 /// Curves are decimated to at most this many points, the extremes of each bucket kept: a
@@ -230,17 +285,23 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
         pad(x0, x1)
     };
     let (mut y0, mut y1) = if panel.log_y { (y0, y1) } else { pad(y0, y1) };
+    let (x0, x1) = panel.range.map_or((x0, x1), |r| (r.0, r.1));
+    if let Some(r) = panel.range {
+        (y0, y1) = (r.2, r.3);
+    }
+    let (mut x0, mut x1) = (x0, x1);
     if panel.equal_aspect {
+        // One metre the same length on both axes: widen whichever axis is short, about its
+        // centre, to the plotting area's proportions (the area less the label margins).
         let (w, h) = area.dim_in_pixel();
         let (w, h) = (
             w.saturating_sub(80).max(1) as f64,
             h.saturating_sub(70).max(1) as f64,
         );
-        let need = (x1 - x0) * h / w;
-        if need > y1 - y0 {
-            let mid = 0.5 * (y0 + y1);
-            (y0, y1) = (mid - 0.5 * need, mid + 0.5 * need);
-        }
+        let per_px = ((x1 - x0) / w).max((y1 - y0) / h);
+        let (xm, ym) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        (x0, x1) = (xm - 0.5 * per_px * w, xm + 0.5 * per_px * w);
+        (y0, y1) = (ym - 0.5 * per_px * h, ym + 0.5 * per_px * h);
     }
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 16))
@@ -281,8 +342,23 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
     for (curve, pts) in order.iter().zip(pts) {
         let s = curve.style;
         let colour = RGBColor(s.rgb.0, s.rgb.1, s.rgb.2);
+        let pieces = match panel.range {
+            Some(r) => clip(&pts, r),
+            None => vec![pts],
+        };
+        for piece in pieces {
+            chart
+                .draw_series(LineSeries::new(piece, colour.stroke_width(s.width)))
+                .expect("drawing to a string");
+        }
+    }
+    for (text, at) in &panel.labels {
         chart
-            .draw_series(LineSeries::new(pts, colour.stroke_width(s.width)))
+            .draw_series(std::iter::once(Text::new(
+                text.clone(),
+                *at,
+                ("sans-serif", 14).into_font().color(&BLACK),
+            )))
             .expect("drawing to a string");
     }
 }
