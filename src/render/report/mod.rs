@@ -72,7 +72,7 @@ const SECTIONS: [(&str, &str); 9] = [
 pub fn caption(file: &str) -> &'static str {
     match file {
         "setup.svg" => {
-            "The setup at t = 0 in metres (Y up), drawn to scale like the paper's Fig. 1: the anchor's ellipse, the string O1-O2, the body and the line O2-C. Where h is much larger than l, a and b, the string and the ellipse are too small to see at this scale."
+            "The setup at t = 0 in metres (Y up), like the paper's Fig. 1. Left, the whole pendulum to scale (where h is much larger than l, a and b, the string and the ellipse are too small to see there); right, the region around the anchor, also to scale: the ellipse, the string O1-O2, the top of the body, and the downward verticals at O1 and O2 from which theta and phi are measured."
         }
         "timeseries.svg" => {
             "theta, phi, theta' and phi' against tau = w t, every solver overlaid: the quantities of the paper's Figs 2-5."
