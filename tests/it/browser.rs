@@ -144,7 +144,7 @@ fn slow_reports_render_in_a_real_browser() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for name in crate::goldens::SHIPPED_REPORTS {
         let mut sections = SECTIONS.to_vec();
-        sections.push("convergence");
+        sections.extend(["convergence", "errata"]);
         check_in_browser(
             &root.join(format!("reports/{name}/report.html")),
             name,

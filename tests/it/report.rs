@@ -119,6 +119,8 @@ fn a_report_with_only_the_core_solvers() {
         md.contains("- rk4 agrees with the exact equations: max error"),
         "{md}"
     );
+    // No paper solver ran, so there are no errata to measure.
+    assert!(!md.contains("errata"), "{md}");
 }
 
 #[test]
@@ -144,6 +146,12 @@ fn slow_a_report_with_every_solver() {
         "{md}"
     );
     assert!(folder.join("diagnostics.svg").exists());
+    // The errata, each with this run's numbers: the printed ODE against the fixed one.
+    assert!(md.contains("## The paper's errata, measured"), "{md}");
+    assert!(
+        md.contains("with them fixed (paper-ode-consistent) it is"),
+        "{md}"
+    );
 }
 
 #[test]

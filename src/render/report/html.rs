@@ -6,7 +6,9 @@
 
 use std::fmt::Write as _;
 
-use super::{CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, tables, verdict};
+use super::{
+    CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, shown, tables, verdict,
+};
 use crate::analysis::Analysis;
 use crate::render::{style, xml};
 
@@ -36,8 +38,8 @@ pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> St
         env!("CARGO_PKG_VERSION")
     );
     for (anchor, title) in SECTIONS {
-        if anchor != "convergence" || tables::convergence(a).is_some() {
-            let _ = writeln!(s, "<li><a href=\"#{anchor}\">{title}</a></li>");
+        if shown(a, anchor) {
+            let _ = writeln!(s, "<li><a href=\"#{anchor}\">{}</a></li>", xml(title));
         }
     }
     s.push_str("</ul></nav>\n");
@@ -49,7 +51,16 @@ pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> St
     for v in verdict::sentences(a) {
         let _ = writeln!(s, "<li>{}</li>", xml(&v));
     }
-    s.push_str("</ul>\n<h2 id=\"inputs\">Inputs and derived groups</h2>\n");
+    s.push_str("</ul>\n");
+    let errata = verdict::errata(a);
+    if !errata.is_empty() {
+        s.push_str("<h2 id=\"errata\">The paper&#39;s errata, measured</h2>\n<ul>\n");
+        for e in &errata {
+            let _ = writeln!(s, "<li>{}</li>", xml(e));
+        }
+        s.push_str("</ul>\n");
+    }
+    s.push_str("<h2 id=\"inputs\">Inputs and derived groups</h2>\n");
     s.push_str(&tables::inputs(a).html());
     s.push_str("<h3>Warnings</h3>\n<ul>\n");
     if a.warnings.is_empty() {

@@ -56,8 +56,9 @@ const CONVERGENCE: &str = "Every fixed-step solver rerun at dt/2, dt/4, ... (the
     differences between its levels do not shrink.";
 
 /// The sections, in order: (anchor, title).
-const SECTIONS: [(&str, &str); 9] = [
+const SECTIONS: [(&str, &str); 10] = [
     ("verdict", "Verdict"),
+    ("errata", "The paper's errata, measured"),
     ("inputs", "Inputs and derived groups"),
     ("initial", "Initial state and solvers"),
     ("errors", "Errors against the reference"),
@@ -67,6 +68,15 @@ const SECTIONS: [(&str, &str); 9] = [
     ("figures", "Figures"),
     ("files", "Files"),
 ];
+
+/// Whether the optional section `anchor` has content in this report.
+fn shown(a: &Analysis, anchor: &str) -> bool {
+    match anchor {
+        "convergence" => tables::convergence(a).is_some(),
+        "errata" => !verdict::errata(a).is_empty(),
+        _ => true,
+    }
+}
 
 /// What each figure shows, and which figure of the paper it corresponds to.
 pub fn caption(file: &str) -> &'static str {
@@ -102,19 +112,26 @@ fn markdown(a: &Analysis, figures: &[(String, String)], data: &[String]) -> Stri
         env!("CARGO_PKG_VERSION")
     );
     for (anchor, title) in SECTIONS {
-        if anchor != "convergence" || tables::convergence(a).is_some() {
-            let _ = writeln!(
-                s,
-                "- [{title}](#{})",
-                title.to_lowercase().replace(' ', "-")
-            );
-            let _ = anchor;
+        if shown(a, anchor) {
+            let slug: String = title
+                .to_lowercase()
+                .chars()
+                .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-')
+                .collect();
+            let _ = writeln!(s, "- [{title}](#{})", slug.replace(' ', "-"));
         }
     }
     s.push('\n');
     let _ = write!(s, "## Verdict\n\n{}\n\n", verdict::THRESHOLDS);
     for v in verdict::sentences(a) {
         let _ = writeln!(s, "- {v}");
+    }
+    let errata = verdict::errata(a);
+    if !errata.is_empty() {
+        s.push_str("\n## The paper's errata, measured\n\n");
+        for e in &errata {
+            let _ = writeln!(s, "- {e}");
+        }
     }
     s.push_str("\n## Inputs and derived groups\n\n");
     s.push_str(&tables::inputs(a).markdown());

@@ -187,3 +187,62 @@ pub fn convergence_sentence(id: SolverId, c: &Convergence) -> String {
         ),
     }
 }
+
+/// The paper's errata (`docs/series.md`) with their effect measured in this run, for a
+/// scenario that runs the paper's ODE or its printed series; empty otherwise.
+pub fn errata(a: &Analysis) -> Vec<String> {
+    let err = |id: SolverId, q: Quantity| a.find(id).map(|c| c.error.get(q).max_abs);
+    let mut out = Vec::new();
+    if let Some(theta) = err(SolverId::SeriesPrinted, Quantity::Theta) {
+        let phi = err(SolverId::SeriesPrinted, Quantity::Phi).unwrap_or(f64::NAN);
+        out.push(format!(
+            "The expansion parameter is inverted: eq. (8) scales the angles by eps^-1 = l/h and \
+             eqs. (9)-(10) by its inverse; read as stated, the printed series (23)/(22) is off by \
+             O(1). Here series-printed is {} rad off in theta ({} of its amplitude) and {} rad \
+             in phi, against a phi amplitude of {} rad: its Phi is too small by about eps^2.",
+            sig(theta),
+            sig(theta / a.amplitudes[0]),
+            sig(phi),
+            sig(a.amplitudes[1])
+        ));
+    }
+    if let Some(ode) = err(SolverId::PaperOde, Quantity::Theta) {
+        let fixed = err(SolverId::PaperOdeConsistent, Quantity::Theta)
+            .map(|e| {
+                format!(
+                    "; with them fixed (paper-ode-consistent) it is {} rad off",
+                    sig(e)
+                )
+            })
+            .unwrap_or_default();
+        out.push(format!(
+            "Eqs. (13)-(14) carry typos (theta'' for phi'' in (13), the gravity cubics dropped, \
+             the sigma Phi cos tau term at the wrong order). The paper's ODE as printed \
+             (paper-ode) is {} rad off in theta{fixed}.",
+            sig(ode)
+        ));
+    }
+    if let (Some(printed), Some(corrected)) = (
+        err(SolverId::SeriesPrinted, Quantity::Theta),
+        err(SolverId::SeriesCorrected, Quantity::Theta),
+    ) {
+        out.push(format!(
+            "Eqs. (19), (21) and (23) flip signs, write cos for sin and misplace denominators; \
+             the same method done right (series-corrected) is {} rad off in theta against \
+             series-printed's {}. It is the small-mu expansion of the valid solution, so its \
+             error is set by mu = {}.",
+            sig(corrected),
+            sig(printed),
+            sig(a.scenario.groups.mu)
+        ));
+    }
+    if !out.is_empty() {
+        out.push(
+            "Omega^2 is printed without its 1/w^2 (a units error; solidpend uses the \
+             dimensionless form). The full list, with the corrected formulas, is in \
+             docs/series.md."
+                .to_string(),
+        );
+    }
+    out
+}
