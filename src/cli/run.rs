@@ -51,6 +51,13 @@ pub(super) fn run_command(
         reports.push((a, dir));
     }
     progress.finish();
+    // Several scenarios: an index across them beside their folders.
+    if reports.len() >= 2 {
+        let analyses: Vec<_> = reports.iter().map(|(a, _)| a).collect();
+        for (name, bytes) in render::index::render(&analyses) {
+            output::write_file(&out.join(&name), &bytes)?;
+        }
+    }
     match format {
         Format::Text => {}
         Format::Json => {

@@ -8,6 +8,7 @@
 pub mod console;
 pub mod convergence;
 pub mod csv;
+pub mod index;
 pub mod junit;
 pub mod report;
 pub mod style;

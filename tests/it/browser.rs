@@ -151,6 +151,26 @@ fn slow_reports_render_in_a_real_browser() {
             &sections,
         );
     }
+    // The index across the paper scenarios: no script, but every figure and link must load.
+    let index = root.join("reports/index.html");
+    let (dom, log) = run(
+        &index,
+        &[
+            "--enable-logging=stderr".into(),
+            "--v=0".into(),
+            "--dump-dom".into(),
+        ],
+    );
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "index: {}", console.join("\n"));
+    for name in crate::goldens::SHIPPED_REPORTS {
+        assert!(
+            dom.contains(&format!("href=\"{name}/report.html\"")),
+            "index lacks {name}"
+        );
+        assert!(root.join(format!("reports/{name}/report.html")).is_file());
+    }
+    assert!(dom.contains("index-overlay.svg") && dom.contains("index-phase.svg"));
     // A fresh report of a body given as a shape, written by the binary.
     let dir = tempfile::tempdir().unwrap();
     Bin::cargo_bin("solidpend")

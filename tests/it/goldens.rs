@@ -79,6 +79,7 @@ fn difference(golden: &str, fresh: &str) -> Option<String> {
 #[test]
 fn slow_committed_reports_regenerate_byte_for_byte() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports");
+    let mut analyses = Vec::new();
     for name in SHIPPED_REPORTS {
         let a = analysis::execute(analysis::prepare(shipped(name), None).unwrap(), &mut |_| {})
             .unwrap();
@@ -107,6 +108,15 @@ fn slow_committed_reports_regenerate_byte_for_byte() {
                      regenerate with the command in reports/README.md"
                 );
             }
+        }
+        analyses.push(a);
+    }
+    // The index across them, which the same command writes beside their folders.
+    let refs: Vec<&analysis::Analysis> = analyses.iter().collect();
+    for (file, bytes) in render::index::render(&refs) {
+        let golden = std::fs::read_to_string(root.join(&file)).unwrap();
+        if let Some(d) = difference(&golden, std::str::from_utf8(&bytes).unwrap()) {
+            panic!("reports/{file} does not regenerate ({d})");
         }
     }
 }
