@@ -24,6 +24,9 @@ pub fn all(a: &Analysis) -> Vec<(String, String)> {
     if let Some(d) = diagnostics(a) {
         figures.push(("diagnostics.svg".to_string(), d));
     }
+    if let Some(c) = convergence(a) {
+        figures.push(("convergence.svg".to_string(), c));
+    }
     figures
 }
 
@@ -181,6 +184,89 @@ fn diagnostics(a: &Analysis) -> Option<String> {
     };
     let rows = panels.len().div_ceil(cols) as u32;
     (!panels.is_empty()).then(|| svg(&panels, cols, (1200, 420 * rows)))
+}
+
+/// The convergence studies: each fixed-step solver's error against dt and against its work
+/// (right-hand-side evaluations for the RK4 solvers, steps for the engine), one marker per
+/// level, with slope guides of orders 1, 2 and 4; `None` without studies. Wall time is not a
+/// function of the inputs, so it stays out of the report (`solidpend convergence` plots it).
+fn convergence(a: &Analysis) -> Option<String> {
+    let studies: Vec<_> = a
+        .compared
+        .iter()
+        .filter_map(|c| Some((c, c.convergence.as_ref()?)))
+        .collect();
+    let first = studies.first()?;
+    let curve = |c: &crate::analysis::Compared, points: Vec<(f64, f64)>| Curve {
+        name: c.run.id().to_string(),
+        style: style::of(c.run.id()),
+        points,
+    };
+    let mut by_dt: Vec<Curve> = studies
+        .iter()
+        .map(|(c, s)| curve(c, s.levels.iter().map(|l| (l.dt_s, l.error)).collect()))
+        .collect();
+    // Slope guides through the coarsest level of the largest base error.
+    let (dt0, e0) = studies
+        .iter()
+        .map(|(_, s)| (s.levels[0].dt_s, s.levels[0].error))
+        .fold((first.1.levels[0].dt_s, 0.0_f64), |m, p| {
+            if p.1 > m.1 { p } else { m }
+        });
+    let finest = first.1.levels.last().map_or(dt0, |l| l.dt_s);
+    for (i, order) in [1, 2, 4].into_iter().enumerate() {
+        by_dt.push(Curve {
+            name: format!("slope {order}"),
+            points: vec![(dt0, e0), (finest, e0 * (finest / dt0).powi(order))],
+            style: style::Style {
+                dash: Some("2 6"),
+                ..style::plain(i + 1)
+            },
+        });
+    }
+    let by_work: Vec<Curve> = studies
+        .iter()
+        .map(|(c, s)| {
+            let cost = c.run.trajectory.cost;
+            let base = cost.rhs_evals.unwrap_or(cost.steps) as f64;
+            curve(
+                c,
+                s.levels
+                    .iter()
+                    .enumerate()
+                    .map(|(k, l)| (base * 2f64.powi(k as i32), l.error))
+                    .collect(),
+            )
+        })
+        .collect();
+    let mut dt_panel = Panel::new("error against dt", "dt [s]", "max angle error [rad]", by_dt);
+    let mut work_panel = Panel::new(
+        "error against work (labels: dt)",
+        "RHS evaluations (RK4) or steps (engine)",
+        "max angle error [rad]",
+        by_work,
+    );
+    for p in [&mut dt_panel, &mut work_panel] {
+        p.log_x = true;
+        p.log_y = true;
+        p.markers = true;
+    }
+    // Label the levels of the first study with their dt.
+    let (c, s) = first;
+    let cost = c.run.trajectory.cost;
+    let base = cost.rhs_evals.unwrap_or(cost.steps) as f64;
+    work_panel.labels = s
+        .levels
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            (
+                format!("dt {}", crate::render::sig(l.dt_s)),
+                (base * 2f64.powi(k as i32), l.error),
+            )
+        })
+        .collect();
+    Some(svg(&[dt_panel, work_panel], 2, (1300, 520)))
 }
 
 /// The body's outline in world coordinates (Y up) at angle `phi` with O2 at `o2`.

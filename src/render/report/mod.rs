@@ -96,6 +96,9 @@ pub fn caption(file: &str) -> &'static str {
         "diagnostics.svg" => {
             "The taut-string model's tension at each ODE solver's state (T = 0 marked), the engine's own tension against the model's, the energy-work residual |E - E0 - W|, and the engine's string-length drift."
         }
+        "convergence.svg" => {
+            "Each convergence study's levels: the error against dt, with slope guides of orders 1, 2 and 4, and against the work (right-hand-side evaluations for the RK4 solvers, steps for the engine), one marker per level. Wall times stay out of the report (they are in run.json; solidpend convergence plots them)."
+        }
         _ => "",
     }
 }

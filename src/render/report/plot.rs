@@ -41,8 +41,11 @@ pub struct Panel {
     pub equal_aspect: bool,
     /// Fixed axis ranges (x0, x1, y0, y1) instead of the data's; curves are clipped to them.
     pub range: Option<(f64, f64, f64, f64)>,
-    /// Text placed at data coordinates.
+    /// Text placed at data coordinates (on a log axis: at the value, not its logarithm).
     pub labels: Vec<(String, (f64, f64))>,
+    /// Draw a marker at every point (a study's levels) of every curve but the guides (curves
+    /// named `slope ...`).
+    pub markers: bool,
 }
 
 impl Panel {
@@ -58,6 +61,7 @@ impl Panel {
             equal_aspect: false,
             range: None,
             labels: Vec::new(),
+            markers: false,
         }
     }
 }
@@ -347,17 +351,23 @@ fn draw<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, plotters::coor
             None => vec![pts],
         };
         for piece in pieces {
+            if panel.markers && !curve.name.starts_with("slope ") {
+                chart
+                    .draw_series(piece.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                    .expect("drawing to a string");
+            }
             chart
                 .draw_series(LineSeries::new(piece, colour.stroke_width(s.width)))
                 .expect("drawing to a string");
         }
     }
-    for (text, at) in &panel.labels {
+    for (text, (x, y)) in &panel.labels {
+        let at = (transform(*x, panel.log_x), transform(*y, panel.log_y));
         chart
             .draw_series(std::iter::once(Text::new(
                 text.clone(),
-                *at,
-                ("sans-serif", 14).into_font().color(&BLACK),
+                at,
+                ("sans-serif", 12).into_font().color(&BLACK),
             )))
             .expect("drawing to a string");
     }
