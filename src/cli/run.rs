@@ -30,8 +30,12 @@ pub(super) fn run_command(
             analysis::prepare(s, selection)
         })
         .collect::<Result<Vec<Prepared>, _>>()?;
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
     let invocation = render::Invocation {
         command: std::env::args().collect(),
+        started_utc: render::utc(now),
     };
     let total: usize = prepared.iter().map(Prepared::tasks).sum();
     let progress = Progress::new(total as u64);

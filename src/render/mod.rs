@@ -30,6 +30,29 @@ pub const RUN_FILE: &str = "run.json";
 pub struct Invocation {
     /// The command line, program name first.
     pub command: Vec<String>,
+    /// When the run started, UTC, as `YYYY-MM-DDTHH:MM:SSZ`.
+    pub started_utc: String,
+}
+
+/// `YYYY-MM-DDTHH:MM:SSZ` for `secs` seconds after the Unix epoch (UTC; the proleptic
+/// Gregorian calendar, by Howard Hinnant's days-to-civil algorithm).
+pub fn utc(secs: u64) -> String {
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
 }
 
 /// The files of one scenario's output folder, name and contents.

@@ -134,7 +134,10 @@ pub fn run(a: &Analysis, invocation: &Invocation) -> Vec<u8> {
         "scenario": a.scenario.name,
         "source": a.scenario.source,
         "command": invocation.command,
+        "started_utc": invocation.started_utc,
         "solidpend_version": env!("CARGO_PKG_VERSION"),
+        // The commit the binary was built from, when built from a checkout (build.rs).
+        "git_commit": option_env!("SOLIDPEND_GIT_COMMIT"),
         "solvers": rows,
     }))
 }

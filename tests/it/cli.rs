@@ -105,6 +105,14 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
             .ends_with("plate-shape.toml")
     );
     assert_eq!(run["command"][1], "run");
+    // Provenance: when it started (UTC, today or later) and, built from this checkout, the
+    // commit.
+    let started = run["started_utc"].as_str().unwrap();
+    assert!(
+        started.len() == 20 && started.ends_with('Z') && started > "2026-",
+        "{started}"
+    );
+    assert_eq!(run["git_commit"].as_str().map(str::len), Some(40));
     assert_eq!(summary["scenario"]["body"]["given"], "shape");
     // eps = h/l = 0.5/0.5 with h from parry's centre of mass: 1 up to rounding.
     assert!((summary["groups"]["eps"].as_f64().unwrap() - 1.0).abs() < 1e-12);

@@ -458,3 +458,13 @@ fn triples(v: &[f64]) -> Vec<(f64, f64, f64)> {
     }
     out
 }
+
+#[test]
+fn utc_dates_match_known_instants() {
+    use solidpend::render::utc;
+    // Independent truths: the epoch, a leap day, and the turn of a century leap year.
+    assert_eq!(utc(0), "1970-01-01T00:00:00Z");
+    assert_eq!(utc(951_782_400), "2000-02-29T00:00:00Z");
+    assert_eq!(utc(1_709_210_096), "2024-02-29T12:34:56Z");
+    assert_eq!(utc(4_102_444_799), "2099-12-31T23:59:59Z");
+}
