@@ -2,9 +2,14 @@
 //! provenance in each run's run.json (`SOLIDPEND_GIT_COMMIT`; absent outside a checkout).
 
 fn main() {
-    // A commit moves the branch's ref (or packed-refs), a checkout moves HEAD.
+    // A commit moves the branch's ref (or packed-refs), a checkout moves HEAD. Only paths
+    // that exist are named: Cargo reruns a build script whose named path is missing on every
+    // build, which would recompile the crate each time. Outside a checkout, build.rs itself.
+    println!("cargo:rerun-if-changed=build.rs");
     for path in [".git/HEAD", ".git/refs/heads", ".git/packed-refs"] {
-        println!("cargo:rerun-if-changed={path}");
+        if std::path::Path::new(path).exists() {
+            println!("cargo:rerun-if-changed={path}");
+        }
     }
     let commit = std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])
