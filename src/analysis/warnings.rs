@@ -124,10 +124,6 @@ pub fn series_warnings(p: &Params, gr: &Groups, specs: &[SeriesSpec]) -> Vec<War
     out
 }
 
-fn sc_duration_tau(p: &Params, duration_s: f64) -> f64 {
-    p.omega * duration_s
-}
-
 /// Warnings that follow from the parameters and the run's length (s) alone.
 pub fn model_warnings(p: &Params, gr: &Groups, duration_s: f64) -> Vec<Warning> {
     let mut out = Vec::new();
@@ -163,7 +159,7 @@ pub fn model_warnings(p: &Params, gr: &Groups, duration_s: f64) -> Vec<Warning> 
             }
         }
     }
-    let run_tau = sc_duration_tau(p, duration_s);
+    let run_tau = p.omega * duration_s;
     let slow_period_tau = std::f64::consts::TAU / gr.nu_slow;
     if run_tau < slow_period_tau {
         out.push(Warning {

@@ -68,12 +68,9 @@ pub(super) fn run_command(
             let all: Vec<_> = reports
                 .iter()
                 .map(|(a, dir)| {
-                    let mut summary: serde_json::Value =
-                        serde_json::from_slice(&render::summary::render(a))
-                            .expect("the summary is JSON");
+                    let mut summary = render::summary::value(a);
                     summary["out"] = json!(dir);
-                    summary["run"] = serde_json::from_slice(&render::summary::run(a, &invocation))
-                        .expect("run.json is JSON");
+                    summary["run"] = render::summary::run_value(a, &invocation);
                     summary
                 })
                 .collect();

@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 
 use super::report::plot::{Curve, Panel, svg};
-use super::report::verdict::{AGREES, DISAGREES};
+use super::report::verdict;
 use super::style::{self, Style};
 use super::table::{Cell, Table};
 use super::{sig, xml};
@@ -95,13 +95,7 @@ fn grid(a: &Analysis) -> Table {
         let mut row: Vec<Cell> = vec![c.run.id().as_str().into()];
         for q in Quantity::ALL {
             let rel = c.error.get(q).relative;
-            let class = if rel < AGREES {
-                "agrees"
-            } else if rel < DISAGREES {
-                "approximates"
-            } else {
-                "disagrees"
-            };
+            let class = verdict::class(rel);
             let bound = a
                 .checks
                 .iter()
@@ -141,17 +135,10 @@ fn overlay(rods: &[&Analysis], phase: bool) -> String {
             for (i, a) in rods.iter().enumerate() {
                 let w = a.scenario.params.omega;
                 let colour = style::plain(i + 1).rgb;
-                let runs = [
-                    (&a.reference.trajectory, "physics", None),
-                    (
-                        match a.find(SolverId::PaperOde) {
-                            Some(c) => &c.run.trajectory,
-                            None => continue,
-                        },
-                        "paper's ODE",
-                        Some("8 4"),
-                    ),
-                ];
+                let mut runs = vec![(&a.reference.trajectory, "physics", None)];
+                if let Some(c) = a.find(SolverId::PaperOde) {
+                    runs.push((&c.run.trajectory, "paper's ODE", Some("8 4")));
+                }
                 for (t, what, dash) in runs {
                     let j = q.index();
                     curves.push(Curve {

@@ -65,8 +65,17 @@ struct SolverOut<'a> {
     convergence: Option<&'a Convergence>,
 }
 
-/// The JSON bytes of `analysis`'s summary.
+/// The JSON bytes of `analysis`'s summary (fields in the order above: a golden).
 pub fn render(a: &Analysis) -> Vec<u8> {
+    json(&summary(a))
+}
+
+/// The summary as a JSON value, for `run --format json` to extend.
+pub fn value(a: &Analysis) -> serde_json::Value {
+    serde_json::to_value(summary(a)).expect("the summary serializes")
+}
+
+fn summary(a: &Analysis) -> Summary<'_> {
     let groups = a.scenario.groups;
     let [theta, phi, theta_dot, phi_dot] = a.amplitudes;
     let solvers = a
@@ -81,7 +90,7 @@ pub fn render(a: &Analysis) -> Vec<u8> {
             convergence: a.find(r.id()).and_then(|c| c.convergence.as_ref()),
         })
         .collect();
-    let summary = Summary {
+    Summary {
         solidpend_version: env!("CARGO_PKG_VERSION"),
         scenario: &a.scenario,
         groups: GroupsOut {
@@ -102,14 +111,18 @@ pub fn render(a: &Analysis) -> Vec<u8> {
         warnings: &a.warnings,
         checks: &a.checks,
         solvers,
-    };
-    json(&summary)
+    }
 }
 
 /// run.json: what belongs to this invocation: the scenario's source, the command line, the
 /// version, and each solver's wall-clock time (s). Kept apart from summary.json because it
 /// changes from run to run while nothing of the physics does.
 pub fn run(a: &Analysis, invocation: &Invocation) -> Vec<u8> {
+    json(&run_value(a, invocation))
+}
+
+/// run.json as a JSON value.
+pub fn run_value(a: &Analysis, invocation: &Invocation) -> serde_json::Value {
     #[derive(Serialize)]
     struct Row {
         id: SolverId,
@@ -130,7 +143,7 @@ pub fn run(a: &Analysis, invocation: &Invocation) -> Vec<u8> {
                 .unwrap_or_default(),
         })
         .collect();
-    json(&serde_json::json!({
+    serde_json::json!({
         "scenario": a.scenario.name,
         "source": a.scenario.source,
         "command": invocation.command,
@@ -139,7 +152,7 @@ pub fn run(a: &Analysis, invocation: &Invocation) -> Vec<u8> {
         // The commit the binary was built from, when built from a checkout (build.rs).
         "git_commit": option_env!("SOLIDPEND_GIT_COMMIT"),
         "solvers": rows,
-    }))
+    })
 }
 
 fn json(v: &impl Serialize) -> Vec<u8> {

@@ -121,9 +121,12 @@ fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
             format!("--screenshot={}", shot.display()),
         ],
     );
+    // Measured at this window size: a blank page's screenshot is 14.8 KB, the reports' 381 KB
+    // (plate-shape) to 573 KB (paper-h50); 100 KB tells a rendered report from an empty page.
+    let bytes = std::fs::metadata(&shot).unwrap().len();
     assert!(
-        std::fs::metadata(&shot).unwrap().len() > 10_000,
-        "{name}: empty screenshot"
+        bytes > 100_000,
+        "{name}: the screenshot ({bytes} B) looks like an empty page"
     );
 }
 

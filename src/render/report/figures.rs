@@ -190,6 +190,18 @@ fn diagnostics(a: &Analysis) -> Option<String> {
 /// (right-hand-side evaluations for the RK4 solvers, steps for the engine), one marker per
 /// level, with slope guides of orders 1, 2 and 4; `None` without studies. Wall time is not a
 /// function of the inputs, so it stays out of the report (`solidpend convergence` plots it).
+/// Each level of a study at its work: (right-hand-side evaluations for the RK4 solvers or steps
+/// for the engine, error); the work doubles from level to level.
+fn by_work(c: &crate::analysis::Compared, s: &crate::analysis::Convergence) -> Vec<(f64, f64)> {
+    let cost = c.run.trajectory.cost;
+    let base = cost.rhs_evals.unwrap_or(cost.steps) as f64;
+    s.levels
+        .iter()
+        .enumerate()
+        .map(|(k, l)| (base * 2f64.powi(k as i32), l.error))
+        .collect()
+}
+
 fn convergence(a: &Analysis) -> Option<String> {
     let studies: Vec<_> = a
         .compared
@@ -224,27 +236,16 @@ fn convergence(a: &Analysis) -> Option<String> {
             },
         });
     }
-    let by_work: Vec<Curve> = studies
+    let work_curves: Vec<Curve> = studies
         .iter()
-        .map(|(c, s)| {
-            let cost = c.run.trajectory.cost;
-            let base = cost.rhs_evals.unwrap_or(cost.steps) as f64;
-            curve(
-                c,
-                s.levels
-                    .iter()
-                    .enumerate()
-                    .map(|(k, l)| (base * 2f64.powi(k as i32), l.error))
-                    .collect(),
-            )
-        })
+        .map(|(c, s)| curve(c, by_work(c, s)))
         .collect();
     let mut dt_panel = Panel::new("error against dt", "dt [s]", "max angle error [rad]", by_dt);
     let mut work_panel = Panel::new(
         "error against work (labels: dt)",
         "RHS evaluations (RK4) or steps (engine)",
         "max angle error [rad]",
-        by_work,
+        work_curves,
     );
     for p in [&mut dt_panel, &mut work_panel] {
         p.log_x = true;
@@ -253,18 +254,11 @@ fn convergence(a: &Analysis) -> Option<String> {
     }
     // Label the levels of the first study with their dt.
     let (c, s) = first;
-    let cost = c.run.trajectory.cost;
-    let base = cost.rhs_evals.unwrap_or(cost.steps) as f64;
     work_panel.labels = s
         .levels
         .iter()
-        .enumerate()
-        .map(|(k, l)| {
-            (
-                format!("dt {}", crate::render::sig(l.dt_s)),
-                (base * 2f64.powi(k as i32), l.error),
-            )
-        })
+        .zip(by_work(c, s))
+        .map(|(l, at)| (format!("dt {}", crate::render::sig(l.dt_s)), at))
         .collect();
     Some(svg(&[dt_panel, work_panel], 2, (1300, 520)))
 }

@@ -18,14 +18,23 @@ pub const THRESHOLDS: &str = "A solver agrees with the exact equations when its 
     approximates them below 5e-2, and disagrees above; the sentence names the quantity that \
     decided.";
 
-/// The verdict's word for a worst relative error `rel`.
-pub fn word(rel: f64) -> &'static str {
+/// The verdict's class for a relative error `rel`: `agrees`, `approximates` or `disagrees`.
+pub fn class(rel: f64) -> &'static str {
     if rel < AGREES {
-        "agrees with the exact equations"
+        "agrees"
     } else if rel < DISAGREES {
-        "approximates the exact equations"
+        "approximates"
     } else {
-        "disagrees with the exact equations"
+        "disagrees"
+    }
+}
+
+/// The verdict's words for a worst relative error `rel`.
+pub fn word(rel: f64) -> &'static str {
+    match class(rel) {
+        "agrees" => "agrees with the exact equations",
+        "approximates" => "approximates the exact equations",
+        _ => "disagrees with the exact equations",
     }
 }
 
