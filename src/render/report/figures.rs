@@ -252,13 +252,22 @@ fn convergence(a: &Analysis) -> Option<String> {
         p.log_y = true;
         p.markers = true;
     }
-    // Label the levels of the first study with their dt.
-    let (c, s) = first;
+    // Label the levels with their dt: those of the first study that converges to the exact
+    // equations (mid-panel, unlike rk4's at the rounding floor), alternately above and below
+    // its markers so that neighbouring labels do not overlap.
+    let (c, s) = studies
+        .iter()
+        .find(|(_, s)| matches!(s.finding, crate::analysis::Finding::ToExact { .. }))
+        .unwrap_or(first);
     work_panel.labels = s
         .levels
         .iter()
         .zip(by_work(c, s))
-        .map(|(l, at)| (format!("dt {}", crate::render::sig(l.dt_s)), at))
+        .enumerate()
+        .map(|(k, (l, (x, y)))| {
+            let y = if k % 2 == 0 { y * 3.0 } else { y / 6.0 };
+            (format!("dt {}", crate::render::sig(l.dt_s)), (x, y))
+        })
         .collect();
     Some(svg(&[dt_panel, work_panel], 2, (1300, 520)))
 }
