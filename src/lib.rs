@@ -26,3 +26,4 @@ pub mod scenario;
 pub mod series;
 pub mod solvers;
 pub mod spec;
+pub mod sweep;

@@ -114,6 +114,16 @@ impl SolverRun {
     pub fn id(&self) -> SolverId {
         self.spec.id()
     }
+
+    /// Runs `spec` on `problem` and summarises its diagnostics.
+    pub fn run(spec: &SolverSpec, problem: &Problem) -> Result<SolverRun, SolveError> {
+        let trajectory = solvers::run(spec, problem)?;
+        Ok(SolverRun {
+            spec: *spec,
+            diagnostics: DiagnosticSummary::of(&trajectory),
+            trajectory,
+        })
+    }
 }
 
 /// A solver other than the reference, with its errors against the reference.
@@ -227,12 +237,7 @@ pub fn execute(
     let mut runs = Vec::with_capacity(prepared.specs.len());
     for spec in &prepared.specs {
         on_solver(spec.id());
-        let trajectory = solvers::run(spec, &problem)?;
-        runs.push(SolverRun {
-            spec: *spec,
-            diagnostics: DiagnosticSummary::of(&trajectory),
-            trajectory,
-        });
+        runs.push(SolverRun::run(spec, &problem)?);
     }
     let mut runs = runs.into_iter();
     let reference = runs

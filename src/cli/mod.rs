@@ -1,5 +1,5 @@
 //! Command-line interface: flag parsing (clap) and dispatch to the `run`, `check`,
-//! `convergence` and `explain` commands, each in its own file, with their text and JSON
+//! `convergence`, `sweep`, `sweep-merge` and `explain` commands, each in its own file, with their text and JSON
 //! printing and the progress bar. Inputs are all validated before any solver runs, and outputs
 //! are written only once everything they depend on is known good.
 
@@ -7,6 +7,7 @@ mod check;
 mod explain;
 mod progress;
 mod run;
+mod sweep;
 
 use std::path::PathBuf;
 
@@ -70,6 +71,35 @@ enum Command {
         /// Output folder for the plots.
         #[arg(long, default_value = "reports")]
         out: PathBuf,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Run a sweep file's points (a base scenario over one to three axes) and write
+    /// DIR/<name>/points.csv, summary.json and a report with maps; a rerun resumes.
+    Sweep {
+        /// The sweep file (TOML; docs/sweeps.md).
+        sweep: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Worker threads; default: the machine's cores.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Run only shard K of N (points K, K+N, ...) into DIR/<name>/shards/K-of-N.csv;
+        /// `slurm` takes K and N from the Slurm job array.
+        #[arg(long, value_name = "K/N|slurm")]
+        shard: Option<String>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Merge a sharded sweep's shards into the same points.csv, summary.json and report as an
+    /// unsharded run: give the sweep's folder, or the sweep file and --out.
+    SweepMerge {
+        /// DIR/<name>, or the sweep file.
+        target: PathBuf,
+        /// With a sweep file: the output folder it was run into.
+        #[arg(long)]
+        out: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -138,6 +168,18 @@ pub fn main() -> Result<(), CliError> {
             out,
             format,
         } => check::convergence_command(&scenario, solver, levels, &out, format),
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            format,
+        } => sweep::sweep_command(&sweep, &out, jobs, shard.as_deref(), format),
+        Command::SweepMerge {
+            target,
+            out,
+            format,
+        } => sweep::merge_command(&target, out.as_deref(), format),
         Command::Explain { scenario, format } => {
             let scenario = load_all(scenario.as_slice())?.remove(0);
             print!("{}", explain::explain(&scenario, format));

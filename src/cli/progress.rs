@@ -13,9 +13,26 @@ pub(super) struct Progress {
 
 impl Progress {
     pub(super) fn new(total: u64) -> Progress {
+        Self::with_template(total, "{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+    }
+
+    /// A bar counting a sweep's points, with their rate and the time left.
+    pub(super) fn points(total: u64) -> Progress {
+        Self::with_template(
+            total,
+            "{elapsed_precise} [{bar:30}] {pos}/{len} points, {per_sec}, ETA {eta} {msg}",
+        )
+    }
+
+    /// One point (or task) finished.
+    pub(super) fn inc(&self) {
+        self.bar.inc(1);
+    }
+
+    fn with_template(total: u64, template: &str) -> Progress {
         let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
         bar.set_style(
-            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+            ProgressStyle::with_template(template)
                 .expect("valid template")
                 .progress_chars("=> "),
         );

@@ -70,3 +70,55 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         err(path)(e)
     })
 }
+
+/// An append-only file that rows are added to as they are computed: each [`Journal::append`]
+/// is one write of whole lines, flushed to the operating system before it returns, so a
+/// killed process leaves every finished batch in place (at worst a last line cut short,
+/// which the reader drops).
+pub struct Journal {
+    file: std::sync::Mutex<fs::File>,
+    path: PathBuf,
+}
+
+impl Journal {
+    /// Starts `path` afresh holding `contents` (a header and any rows kept from before),
+    /// written atomically, then opened for appending.
+    pub fn start(path: &Path, contents: &[u8]) -> Result<Journal, OutputError> {
+        write_file(path, contents)?;
+        let file = fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|source| OutputError {
+                path: path.display().to_string(),
+                source,
+            })?;
+        Ok(Journal {
+            file: std::sync::Mutex::new(file),
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Appends `bytes` (whole lines) in one write.
+    pub fn append(&self, bytes: &[u8]) -> Result<(), OutputError> {
+        use std::io::Write;
+        let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        file.write_all(bytes)
+            .and_then(|()| file.flush())
+            .map_err(|source| OutputError {
+                path: self.path.display().to_string(),
+                source,
+            })
+    }
+}
+
+/// The bytes of `path`, or `None` when it does not exist.
+pub fn read_if_exists(path: &Path) -> Result<Option<Vec<u8>>, OutputError> {
+    match fs::read(path) {
+        Ok(b) => Ok(Some(b)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(source) => Err(OutputError {
+            path: path.display().to_string(),
+            source,
+        }),
+    }
+}

@@ -13,6 +13,7 @@ pub mod junit;
 pub mod report;
 pub mod style;
 pub mod summary;
+pub mod sweep;
 pub mod table;
 pub mod tables;
 

@@ -21,6 +21,17 @@ use crate::model::{Groups, Params, State};
 use crate::spec::{Body, Bound, SeriesSpec, SolverId, SolverSpec, TimeGrid};
 
 pub use series::{DEFAULT_MIN_DENOMINATOR, DEFAULT_ORDER};
+
+/// A series left out of a sweep point because it does not exist there
+/// ([`Scenario::parse_point`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeriesRefusal {
+    /// The refused solver; `None` when the refused series is the initial state, so that the
+    /// scenario cannot start at all.
+    pub solver: Option<SolverId>,
+    /// The key, the variant, the denominator and the threshold.
+    pub message: String,
+}
 pub use validate::{DEFAULT_G, DEFAULT_REFERENCE, MAX_SAMPLES, MAX_STEPS, MAX_SUBSTEPS};
 
 /// The scenario run when `solidpend run` is given none: the paper's rod with h = 200.
@@ -108,26 +119,46 @@ impl Scenario {
     /// Parses and validates scenario text. `source` names it in messages; `stem` is the
     /// default name when the file sets none.
     pub fn parse(text: &str, source: &str, stem: Option<&str>) -> Result<Scenario, InputError> {
+        let raw = Self::raw(text, source)?;
+        validate::validate(raw, source, stem, validate::Guard::Strict).map(|(s, _)| s)
+    }
+
+    /// Parses and validates scenario text as a sweep point: a series variant that does not
+    /// exist at these parameters is left out of the solvers and returned as a refusal instead
+    /// of refusing the scenario; a refused initial series is returned as a refusal of no
+    /// solver, and such a scenario must not be run.
+    pub fn parse_point(
+        text: &str,
+        source: &str,
+        stem: Option<&str>,
+    ) -> Result<(Scenario, Vec<SeriesRefusal>), InputError> {
+        validate::validate(
+            Self::raw(text, source)?,
+            source,
+            stem,
+            validate::Guard::Defer,
+        )
+    }
+
+    fn raw(text: &str, source: &str) -> Result<raw::RawScenario, InputError> {
         let deserializer = toml::Deserializer::parse(text).map_err(|e| InputError::Schema {
             file: source.to_string(),
             key: String::new(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let raw: raw::RawScenario =
-            serde_path_to_error::deserialize(deserializer).map_err(|e| {
-                let path = e.path().to_string();
-                let key = if path == "." || path.is_empty() {
-                    String::new()
-                } else {
-                    format!("in `{path}`: ")
-                };
-                InputError::Schema {
-                    file: source.to_string(),
-                    key,
-                    message: e.into_inner().to_string().trim_end().to_string(),
-                }
-            })?;
-        validate::validate(raw, source, stem)
+        serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let path = e.path().to_string();
+            let key = if path == "." || path.is_empty() {
+                String::new()
+            } else {
+                format!("in `{path}`: ")
+            };
+            InputError::Schema {
+                file: source.to_string(),
+                key,
+                message: e.into_inner().to_string().trim_end().to_string(),
+            }
+        })
     }
 
     /// This scenario with a convergence study of `levels` levels (or none), checked as the

@@ -55,13 +55,18 @@ pub(super) fn config(c: &Check, raw: Option<&RawSeries>) -> Result<SeriesConfig,
     })
 }
 
-/// Refuses any used variant whose denominators come within `min_denominator` of zero.
-pub(super) fn guard(
-    c: &Check,
-    gr: &Groups,
-    config: &SeriesConfig,
-    initial: &Initial,
-) -> Result<(), InputError> {
+/// A used series variant that does not exist at these parameters.
+pub(super) struct Refusal {
+    /// Where it is used: `solvers.series.variants[i]` or `initial.from`.
+    pub key: String,
+    pub spec: SeriesSpec,
+    /// The denominator, its value and the threshold.
+    pub rule: String,
+}
+
+/// Every used variant whose denominators come within `min_denominator` of zero, in the order
+/// used (the solvers first, then the initial state).
+pub(super) fn guard(gr: &Groups, config: &SeriesConfig, initial: &Initial) -> Vec<Refusal> {
     let mut used: Vec<(String, SeriesSpec)> = config
         .specs
         .iter()
@@ -71,20 +76,27 @@ pub(super) fn guard(
     if let Initial::Series { series } = initial {
         used.push(("initial.from".into(), *series));
     }
-    for (key, v) in used {
-        for (name, value) in crate::series::denominators(v, gr) {
-            if value.abs() < config.min_denominator {
-                return Err(c.invalid(
-                    &key,
-                    format!("\"{}\"", v.variant),
-                    format!(
+    used.into_iter()
+        .filter_map(|(key, spec)| {
+            crate::series::denominators(spec, gr)
+                .into_iter()
+                .find(|(_, value)| value.abs() < config.min_denominator)
+                .map(|(name, value)| Refusal {
+                    key,
+                    spec,
+                    rule: format!(
                         "this series divides by {name} = {value:.3e}, within \
                          solvers.series.min_denominator = {:e} of zero: it does not exist here",
                         config.min_denominator
                     ),
-                ));
-            }
-        }
+                })
+        })
+        .collect()
+}
+
+impl Refusal {
+    /// The refusal as the error a scenario file gets.
+    pub fn error(&self, c: &Check) -> InputError {
+        c.invalid(&self.key, format!("\"{}\"", self.spec.variant), &self.rule)
     }
-    Ok(())
 }

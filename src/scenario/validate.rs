@@ -7,11 +7,12 @@ use super::checks;
 use super::raw::{InitialFrom, RawInitial, RawRapier, RawScenario, RawSolvers};
 use super::rules::Check;
 use super::series;
-use super::{Initial, Scenario};
+use super::{Initial, Scenario, SeriesRefusal};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
 use crate::spec::{
-    CONVERGENCE_LEVELS, EngineConfig, Precision, SolverSpec, StringModel, TimeGrid, Tolerances,
+    CONVERGENCE_LEVELS, EngineConfig, Precision, SolverId, SolverSpec, StringModel, TimeGrid,
+    Tolerances,
 };
 
 /// Gravity when the file gives none, m/s^2.
@@ -26,11 +27,23 @@ pub const MAX_SAMPLES: f64 = 1e7;
 /// At most this many fixed steps per solver.
 pub const MAX_STEPS: f64 = 1e9;
 
+/// How a series that does not exist at the scenario's parameters is treated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Guard {
+    /// The scenario is refused (a scenario file).
+    Strict,
+    /// The series is dropped from the solvers and returned as a refusal (a sweep point, where
+    /// a refused series is a result); a refused initial series is returned too, and the
+    /// scenario must then not be run.
+    Defer,
+}
+
 pub(super) fn validate(
     raw: RawScenario,
     file: &str,
     stem: Option<&str>,
-) -> Result<Scenario, InputError> {
+    guard: Guard,
+) -> Result<(Scenario, Vec<SeriesRefusal>), InputError> {
     let c = Check { file };
     let name = name(&c, raw.name, stem)?;
     let g = c.positive("g", raw.g.unwrap_or(DEFAULT_G))?;
@@ -91,7 +104,24 @@ pub(super) fn validate(
         omega,
     };
     let groups = Groups::new(&params);
-    series::guard(&c, &groups, &series_config, &initial)?;
+    let mut deferred = Vec::new();
+    for r in series::guard(&groups, &series_config, &initial) {
+        match guard {
+            Guard::Strict => return Err(r.error(&c)),
+            Guard::Defer if r.key == "initial.from" => deferred.push(SeriesRefusal {
+                solver: None,
+                message: format!("initial.from = \"{}\": {}", r.spec.variant, r.rule),
+            }),
+            Guard::Defer => {
+                let solver = SolverId::series(r.spec.variant);
+                solvers.retain(|s| s.id() != solver);
+                deferred.push(SeriesRefusal {
+                    solver: Some(solver),
+                    message: format!("{} = \"{}\": {}", r.key, r.spec.variant, r.rule),
+                });
+            }
+        }
+    }
     let checks = checks::checks(&c, raw.check, &solvers)?;
     let mut scenario = Scenario {
         name,
@@ -112,7 +142,7 @@ pub(super) fn validate(
         raw.convergence.map(|r| r.levels),
         &scenario,
     )?;
-    Ok(scenario)
+    Ok((scenario, deferred))
 }
 
 /// A convergence study's level count: within [`CONVERGENCE_LEVELS`], and its finest level

@@ -22,7 +22,15 @@ fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
 fn every_cited_document_is_in_the_repository() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut all = Vec::new();
-    for dir in ["src", "tests", "benches", "examples", "scenarios"] {
+    for dir in [
+        "src",
+        "tests",
+        "benches",
+        "examples",
+        "scenarios",
+        "sweeps",
+        "deploy",
+    ] {
         files(&root.join(dir), &mut all);
     }
     let mut cited = 0;

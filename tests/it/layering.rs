@@ -25,6 +25,7 @@ const LAYERS: &[(&str, &[&str])] = &[
         "convergence",
         &["error", "model", "spec", "solvers", "analysis"],
     ),
+    ("sweep", &["error", "model", "spec", "scenario", "analysis"]),
     (
         "render",
         &[
@@ -35,6 +36,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "periodic",
             "analysis",
             "convergence",
+            "sweep",
         ],
     ),
     ("output", &["error"]),

@@ -1,0 +1,355 @@
+//! Sweeps: one base scenario varied over one to three axes, every point run through the same
+//! solvers and reduced to its error metrics against the reference, so that a map shows where
+//! each solver and series holds. [`spec`] reads the sweep file, [`point`] builds each point's
+//! scenario, [`evaluate`] runs one point into [`rows::Row`]s (a failing point is rows with a
+//! status, never the end of the sweep), [`run`] runs points on a worker pool, and [`summary`]
+//! reduces the rows to what a report states (counts, slopes, regions). No I/O here beyond
+//! reading the input files; the caller journals the rows and writes the outputs.
+
+pub mod point;
+pub mod rows;
+pub mod spec;
+pub mod summary;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::{self, SolverRun, metrics};
+use crate::error::InputError;
+use crate::model::Groups;
+use crate::spec::{SolverId, SolverSpec};
+
+pub use point::{Base, Point};
+pub use rows::{Row, RowErrors, Status, Timing};
+pub use spec::{Axis, Group, Sweep, Target};
+
+/// What a sweep was made from: the texts of the sweep file and of its base scenario, kept in
+/// the output folder (`sweep.json`) so that a resumed or merged sweep can be checked against
+/// the one that started, and rebuilt without the files.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub sweep_file: String,
+    pub sweep_text: String,
+    pub base_file: String,
+    pub base_text: String,
+}
+
+/// A sweep with every point built and validated.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub sweep: Sweep,
+    pub record: Record,
+    pub points: Vec<Point>,
+}
+
+/// Reads a sweep file and its base scenario.
+pub fn read(path: &Path) -> Result<Record, InputError> {
+    let sweep_file = path.display().to_string();
+    let sweep_text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+        file: sweep_file.clone(),
+        source,
+    })?;
+    let raw = spec::parse(&sweep_text, &sweep_file)?;
+    let base_path: PathBuf = path.parent().unwrap_or(Path::new("")).join(&raw.base);
+    let base_file = base_path.display().to_string();
+    let base_text = std::fs::read_to_string(&base_path).map_err(|e| InputError::Invalid {
+        file: sweep_file.clone(),
+        key: "base".into(),
+        value: format!("{:?}", raw.base),
+        rule: format!("cannot read {base_file} (relative to the sweep file): {e}"),
+    })?;
+    Ok(Record {
+        sweep_file,
+        sweep_text,
+        base_file,
+        base_text,
+    })
+}
+
+/// Validates a sweep and builds every point: a point that breaks a rule refuses the sweep.
+pub fn plan(record: Record) -> Result<Plan, InputError> {
+    let file = &record.sweep_file;
+    let stem = Path::new(file)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned());
+    let sweep = spec::validate(
+        spec::parse(&record.sweep_text, file)?,
+        file,
+        stem.as_deref(),
+    )?;
+    let base = Base::new(&sweep, file, &record.base_text, &record.base_file)?;
+    let points = (1..=sweep.len())
+        .map(|i| base.point(&sweep, file, i))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Plan {
+        sweep,
+        record,
+        points,
+    })
+}
+
+/// The first difference between the sweep that started a folder and this one, if any, named
+/// as a user would look for it.
+pub fn difference(started: &Plan, now: &Plan) -> Option<String> {
+    let (a, b) = (&started.sweep, &now.sweep);
+    let show = |v: &dyn erased::Show| v.show();
+    if a.name != b.name {
+        return Some(format!("name: was {:?}, now {:?}", a.name, b.name));
+    }
+    if a.solvers != b.solvers {
+        return Some(format!(
+            "solvers: was {}, now {}",
+            show(&a.solvers),
+            show(&b.solvers)
+        ));
+    }
+    if a.metric != b.metric {
+        return Some(format!("metric: was {}, now {}", a.metric, b.metric));
+    }
+    if a.axes.len() != b.axes.len() {
+        return Some(format!(
+            "axes: was {} [[axis]] tables, now {}",
+            a.axes.len(),
+            b.axes.len()
+        ));
+    }
+    for (i, (x, y)) in a.axes.iter().zip(&b.axes).enumerate() {
+        if x != y {
+            return Some(format!(
+                "axis[{i}]: was `{}` = {}, now `{}` = {}",
+                x.name,
+                show(&x.coords),
+                y.name,
+                show(&y.coords)
+            ));
+        }
+    }
+    if a.set != b.set {
+        return Some("[set]: its keys or values changed".into());
+    }
+    if started.record.base_text != now.record.base_text {
+        return Some(format!(
+            "the base scenario {} changed since the sweep started",
+            now.record.base_file
+        ));
+    }
+    None
+}
+
+mod erased {
+    /// Debug-printing for the difference messages.
+    pub trait Show {
+        fn show(&self) -> String;
+    }
+    impl<T: std::fmt::Debug> Show for T {
+        fn show(&self) -> String {
+            format!("{self:?}")
+        }
+    }
+}
+
+/// Which points a run covers: all, or shard `k` of `n` (1-based: points k, k+n, k+2n, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shard {
+    All,
+    Of { k: usize, n: usize },
+}
+
+impl Shard {
+    pub fn contains(self, point: usize) -> bool {
+        match self {
+            Shard::All => true,
+            Shard::Of { k, n } => (point - 1) % n == k - 1,
+        }
+    }
+}
+
+/// One finished point: its rows (in [`Sweep::row_solvers`] order) and timings.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub rows: Vec<Row>,
+    pub timings: Vec<Timing>,
+}
+
+fn group_values(g: &Groups) -> [f64; 7] {
+    [
+        g.eps,
+        g.delta,
+        g.sigma,
+        g.mu,
+        g.gamma,
+        g.omega_n2,
+        g.big_omega2,
+    ]
+}
+
+/// Runs one point: the reference, then every compared solver, each reduced to its error
+/// metrics; trajectories are dropped before this returns.
+pub fn evaluate(sweep: &Sweep, point: &Point) -> Outcome {
+    let row = |solver, status, errors, steps, message: String| Row {
+        point: point.index,
+        coords: point.coords.clone(),
+        groups: group_values(point.groups()),
+        solver,
+        status,
+        errors,
+        steps,
+        message,
+    };
+    let all = |status: Status, message: &str| Outcome {
+        rows: sweep
+            .row_solvers()
+            .into_iter()
+            .map(|id| row(id, status, None, None, message.to_string()))
+            .collect(),
+        timings: Vec::new(),
+    };
+    if let Some(r) = point.refused.iter().find(|r| r.solver.is_none()) {
+        return all(Status::Refused, &r.message);
+    }
+    let refused = |id: SolverId| {
+        point
+            .refused
+            .iter()
+            .find(|r| r.solver == Some(id))
+            .map(|r| r.message.clone())
+    };
+    let selection: Vec<SolverId> = sweep
+        .solvers
+        .iter()
+        .copied()
+        .filter(|&id| refused(id).is_none())
+        .collect();
+    let prepared = match analysis::prepare(point.scenario.clone(), Some(&selection)) {
+        Ok(p) => p,
+        Err(e) => return all(Status::Refused, &message_of(&e.to_string(), point)),
+    };
+    let problem = prepared.problem();
+    let reference_spec = prepared.specs[0];
+    let reference = match SolverRun::run(&reference_spec, &problem) {
+        Ok(r) => r,
+        Err(e) => return all(Status::Failed, &format!("the reference failed: {e}")),
+    };
+    let mut timings = vec![Timing {
+        point: point.index,
+        solver: SolverId::Reference,
+        wall_s: reference.trajectory.cost.wall_s,
+    }];
+    // A slack string: the taut-string model itself does not hold, so no comparison does.
+    let slack = reference.diagnostics.first_slack_s.map(|t| {
+        format!(
+            "the string goes slack at t = {t} s (the exact model's tension {:.3e} N < 0): the \
+             taut-string model does not hold here",
+            reference.diagnostics.min_tension_n.unwrap_or(f64::NAN)
+        )
+    });
+    let base_status = if slack.is_some() {
+        Status::Failed
+    } else {
+        Status::Ok
+    };
+    let amplitudes = metrics::amplitudes(&reference.trajectory.states);
+    let mut rows = vec![row(
+        SolverId::Reference,
+        base_status,
+        None,
+        Some(reference.trajectory.cost.steps),
+        slack.clone().unwrap_or_default(),
+    )];
+    for &id in &sweep.solvers {
+        if let Some(message) = refused(id) {
+            rows.push(row(id, Status::Refused, None, None, message));
+            continue;
+        }
+        let spec: &SolverSpec = prepared
+            .specs
+            .iter()
+            .find(|s| s.id() == id)
+            .expect("prepare selected every unrefused solver");
+        match SolverRun::run(spec, &problem) {
+            Ok(run) => {
+                let e = metrics::against(
+                    &reference.trajectory.states,
+                    &run.trajectory.states,
+                    &amplitudes,
+                );
+                let q = |i: usize| e.0[i];
+                timings.push(Timing {
+                    point: point.index,
+                    solver: id,
+                    wall_s: run.trajectory.cost.wall_s,
+                });
+                rows.push(row(
+                    id,
+                    base_status,
+                    Some(RowErrors {
+                        max_abs: [q(0).max_abs, q(1).max_abs, q(2).max_abs, q(3).max_abs],
+                        relative: [q(0).relative, q(1).relative],
+                        rms: [q(0).rms, q(1).rms],
+                    }),
+                    Some(run.trajectory.cost.steps),
+                    slack.clone().unwrap_or_default(),
+                ));
+            }
+            Err(e) => rows.push(row(id, Status::Failed, None, None, e.to_string())),
+        }
+    }
+    Outcome { rows, timings }
+}
+
+/// A refusal's message without the point's label, which the row already carries.
+fn message_of(message: &str, point: &Point) -> String {
+    message
+        .strip_prefix(&point.scenario.source)
+        .map(|m| m.trim_start_matches(": ").to_string())
+        .unwrap_or_else(|| message.to_string())
+}
+
+/// Runs `points` on a pool of `jobs` workers, calling `done` (from the workers, in the order
+/// points finish) with each outcome. Returns early, leaving the remaining points, once `stop`
+/// is set (a failed journal write, for instance).
+pub fn run(
+    sweep: &Sweep,
+    points: &[&Point],
+    jobs: usize,
+    stop: &AtomicBool,
+    done: &(dyn Fn(Outcome) + Sync),
+) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .expect("a thread pool of a valid size builds");
+    pool.install(|| {
+        points.par_iter().with_max_len(1).for_each(|p| {
+            if !stop.load(Ordering::Relaxed) {
+                done(evaluate(sweep, p));
+            }
+        })
+    });
+}
+
+/// The points among `rows` that have every row a point needs (a journal cut short by a kill
+/// may end in a point with some rows written), and those rows, sorted by point and solver.
+pub fn complete(sweep: &Sweep, mut rows: Vec<Row>) -> Vec<Row> {
+    let solvers = sweep.row_solvers();
+    rows.sort_by_key(|r| (r.point, r.solver));
+    rows.dedup_by_key(|r| (r.point, r.solver));
+    let mut out = Vec::with_capacity(rows.len());
+    let mut i = 0;
+    while i < rows.len() {
+        let p = rows[i].point;
+        let j = rows[i..]
+            .iter()
+            .position(|r| r.point != p)
+            .map_or(rows.len(), |k| i + k);
+        let ids: Vec<SolverId> = rows[i..j].iter().map(|r| r.solver).collect();
+        if ids == solvers {
+            out.extend_from_slice(&rows[i..j]);
+        }
+        i = j;
+    }
+    out
+}
