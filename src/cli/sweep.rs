@@ -159,7 +159,13 @@ pub(super) fn sweep_command(
     let folder = out.join(&plan.sweep.name);
     let resumed = check_record(&folder, &plan)?;
     let (points_path, timing_path) = journal_paths(&folder, shard);
-    let kept = kept_rows(&plan, &points_path, shard)?;
+    // Rows are kept only from a folder this same sweep started: without its record, a journal
+    // there may come from anything (an older build's committed report, say) and is replaced.
+    let kept = if resumed {
+        kept_rows(&plan, &points_path, shard)?
+    } else {
+        Vec::new()
+    };
     let done: BTreeSet<usize> = kept.iter().map(|r| r.point).collect();
     let timings = kept_timings(&timing_path, &done)?;
     // Everything is checked; from here on, files are written.
@@ -257,7 +263,7 @@ fn write_results(
     timing.extend(rows::encode_timing(timings));
     output::write_file(&folder.join("timing.csv"), &timing)?;
     let summary = sweep::summary::summarize(&plan.sweep, rows);
-    for (name, bytes) in render::sweep::files(&plan.sweep, &plan.record, rows, &summary) {
+    for (name, bytes) in render::sweep::files(&plan.sweep, rows, &summary) {
         output::write_file(&folder.join(name), &bytes)?;
     }
     match format {

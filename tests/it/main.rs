@@ -17,4 +17,5 @@ mod periodic;
 mod registry;
 mod report;
 mod series;
+mod sweep;
 mod validation;

@@ -14,7 +14,7 @@ use crate::render::table::{Cell, Table};
 use crate::render::{sig, xml};
 use crate::spec::Metric;
 use crate::sweep::summary::{DOMAIN_LARGE, DOMAIN_SMALL, Region, Summary, THRESHOLDS};
-use crate::sweep::{Record, Row, Status, Sweep, Target};
+use crate::sweep::{Row, Status, Sweep, Target};
 
 /// At most this many refused or failed rows are listed in a report (all are in points.csv).
 const MAX_LISTED: usize = 30;
@@ -60,12 +60,7 @@ fn figure_files(sweep: &Sweep, rows: &[Row], summary: &Summary) -> Vec<(String, 
 }
 
 /// Every file of the sweep's report.
-pub fn files(
-    sweep: &Sweep,
-    record: &Record,
-    rows: &[Row],
-    summary: &Summary,
-) -> Vec<(String, Vec<u8>)> {
+pub fn files(sweep: &Sweep, rows: &[Row], summary: &Summary) -> Vec<(String, Vec<u8>)> {
     let figs = figure_files(sweep, rows, summary);
     let mut out = vec![(
         "summary.json".to_string(),
@@ -77,11 +72,11 @@ pub fn files(
     )];
     out.push((
         "report.md".into(),
-        markdown(sweep, record, rows, summary, &figs).into_bytes(),
+        markdown(sweep, rows, summary, &figs).into_bytes(),
     ));
     out.push((
         "report.html".into(),
-        html(sweep, record, rows, summary, &figs).into_bytes(),
+        html(sweep, rows, summary, &figs).into_bytes(),
     ));
     out.extend(figs.into_iter().map(|(n, s)| (n, s.into_bytes())));
     out
@@ -129,18 +124,18 @@ pub fn verdicts(sweep: &Sweep, summary: &Summary) -> Vec<String> {
                 .filter(|r| r.threshold == THRESHOLDS[0])
                 .map(|r| r.within)
                 .sum();
-            let slopes: Vec<String> = s
-                .slopes
-                .iter()
-                .filter_map(|sl| sl.slope.map(|v| format!("{v:.2}")))
-                .collect();
+            let slopes: Vec<f64> = s.slopes.iter().filter_map(|sl| sl.slope).collect();
             let slope = match slopes.len() {
                 0 => String::new(),
-                1 => format!("; fitted log-log slope along {x}: {}", slopes[0]),
-                _ => format!(
-                    "; fitted log-log slopes along {x} (one per line of the map): {}",
-                    slopes.join(", ")
-                ),
+                1 => format!("; fitted log-log slope along {x}: {:.2}", slopes[0]),
+                n => {
+                    let lo = slopes.iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = slopes.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    format!(
+                        "; fitted log-log slopes along {x} from {lo:.2} to {hi:.2} over its {n} \
+                         lines (the slopes table gives each)"
+                    )
+                }
             };
             let range = match (s.min, s.max) {
                 (Some(a), Some(b)) => format!("; error from {} to {}", sig(a), sig(b)),
@@ -281,7 +276,7 @@ fn not_ok_table(sweep: &Sweep, rows: &[Row]) -> (Table, usize) {
     (t, bad.len())
 }
 
-fn intro(sweep: &Sweep, record: &Record, summary: &Summary) -> Vec<String> {
+fn intro(sweep: &Sweep, summary: &Summary) -> Vec<String> {
     let metric = match sweep.metric {
         Metric::Relative => {
             "relative: max |solver - reference| over the reference's amplitude max |quantity|"
@@ -291,9 +286,9 @@ fn intro(sweep: &Sweep, record: &Record, summary: &Summary) -> Vec<String> {
     };
     let mut v = vec![
         format!(
-            "Base scenario `{}` ({}), {} points, every one compared with the reference \
-             (DOP853 on the exact equations) on the base's time grid.",
-            sweep.base, record.base_file, summary.points
+            "Base scenario {}, {} points, every one compared with the reference (DOP853 on \
+             the exact equations) on the base's time grid.",
+            sweep.base, summary.points
         ),
         format!("The value shown is the larger of the theta and phi errors, metric {metric}."),
         format!(
@@ -315,19 +310,13 @@ fn intro(sweep: &Sweep, record: &Record, summary: &Summary) -> Vec<String> {
     v
 }
 
-fn markdown(
-    sweep: &Sweep,
-    record: &Record,
-    rows: &[Row],
-    summary: &Summary,
-    figs: &[(String, String)],
-) -> String {
+fn markdown(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, String)]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# solidpend sweep: {}\n", sweep.name);
     if let Some(d) = &sweep.description {
         let _ = writeln!(s, "{d}\n");
     }
-    for line in intro(sweep, record, summary) {
+    for line in intro(sweep, summary) {
         let _ = writeln!(s, "{line}\n");
     }
     s.push_str("## Verdict\n\n");
@@ -375,13 +364,7 @@ fn markdown(
     s
 }
 
-fn html(
-    sweep: &Sweep,
-    record: &Record,
-    rows: &[Row],
-    summary: &Summary,
-    figs: &[(String, String)],
-) -> String {
+fn html(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, String)]) -> String {
     let mut s = String::new();
     s.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
     let _ = writeln!(s, "<title>solidpend sweep: {}</title>", xml(&sweep.name));
@@ -395,7 +378,7 @@ fn html(
     if let Some(d) = &sweep.description {
         let _ = writeln!(s, "<p>{}</p>", xml(d));
     }
-    for line in intro(sweep, record, summary) {
+    for line in intro(sweep, summary) {
         let _ = writeln!(s, "<p>{}</p>", xml(&line));
     }
     s.push_str("<h2 id=\"verdict\">Verdict</h2>\n<ul>\n");
