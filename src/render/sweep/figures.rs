@@ -231,7 +231,7 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
     let cols = panels.len().min(3);
     let nrows = panels.len().div_ceil(cols);
     let bar_x = MARGIN_L + cols as f64 * (PANEL_W + GAP) - GAP + 28.0;
-    let width = (bar_x + BAR_W).max(660.0);
+    let width = (bar_x + BAR_W).max(800.0);
     let height = MARGIN_T + nrows as f64 * (PANEL_H + MARGIN_B + 24.0) + LEGEND_H;
     let mut s = String::new();
     svg_open(&mut s, width, height);
