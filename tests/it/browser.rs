@@ -190,3 +190,60 @@ fn slow_reports_render_in_a_real_browser() {
         SECTIONS,
     );
 }
+
+/// The committed sweep reports: no script, so no clock; every section, every map loaded
+/// without a console message, and a screenshot that is not an empty page.
+#[test]
+fn slow_sweep_reports_render_in_a_real_browser() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in ["series-validity", "engine-dt"] {
+        let page = root.join(format!("reports/sweeps/{name}/report.html"));
+        let (dom, log) = run(
+            &page,
+            &[
+                "--enable-logging=stderr".into(),
+                "--v=0".into(),
+                "--dump-dom".into(),
+            ],
+        );
+        let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+        assert!(console.is_empty(), "{name}: {}", console.join("\n"));
+        for id in [
+            "verdict", "axes", "status", "figures", "slopes", "regions", "not-ok", "files",
+        ] {
+            assert!(
+                dom.contains(&format!("id=\"{id}\"")),
+                "{name}: no section {id}"
+            );
+        }
+        let maps: Vec<&str> = dom
+            .split("<img src=\"")
+            .skip(1)
+            .filter_map(|s| s.split('"').next())
+            .collect();
+        assert!(!maps.is_empty(), "{name}: no figure");
+        for m in &maps {
+            assert!(
+                root.join(format!("reports/sweeps/{name}/{m}")).is_file(),
+                "{name}: {m} is missing"
+            );
+        }
+        let shots = root.join("target/browser");
+        std::fs::create_dir_all(&shots).unwrap();
+        let shot = shots.join(format!("sweep-{name}.png"));
+        run(
+            &page,
+            &[
+                "--window-size=1300,2600".into(),
+                format!("--screenshot={}", shot.display()),
+            ],
+        );
+        // Measured at this window size: 100 KB tells a rendered report from an empty page
+        // (14.8 KB), as for the scenario reports.
+        let bytes = std::fs::metadata(&shot).unwrap().len();
+        assert!(
+            bytes > 100_000,
+            "{name}: the screenshot ({bytes} B) looks empty"
+        );
+    }
+}

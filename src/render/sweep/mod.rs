@@ -131,10 +131,14 @@ pub fn verdicts(sweep: &Sweep, summary: &Summary) -> Vec<String> {
                 n => {
                     let lo = slopes.iter().copied().fold(f64::INFINITY, f64::min);
                     let hi = slopes.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                    format!(
+                    if format!("{lo:.2}") == format!("{hi:.2}") {
+                        format!("; fitted log-log slope along {x}: {lo:.2} on all its {n} lines")
+                    } else {
+                        format!(
                         "; fitted log-log slopes along {x} from {lo:.2} to {hi:.2} over its {n} \
                          lines (the slopes table gives each)"
-                    )
+                        )
+                    }
                 }
             };
             let range = match (s.min, s.max) {
