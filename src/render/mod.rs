@@ -77,6 +77,22 @@ pub fn scenario_files(analysis: &Analysis, invocation: &Invocation) -> Vec<(Stri
     files
 }
 
+/// The start of every HTML page solidpend writes, up to and including `<body>`: one
+/// stylesheet, so that a scenario report and a sweep report look alike; `extra_css` is added
+/// to it.
+pub fn html_head(title: &str, extra_css: &str) -> String {
+    format!(
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n\
+         <meta charset=\"utf-8\"/>\n<title>{}</title>\n\
+         <style>body{{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#111}}\
+         table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:2px 8px;text-align:right}}\
+         td.text,th.text{{text-align:left}}img{{max-width:100%;height:auto}}\
+         td.pass{{background:#e3f4e3}}td.fail{{background:#f8d7d7}}td.skip{{color:#777}}{extra_css}</style>\n\
+         </head>\n<body>\n",
+        xml(title)
+    )
+}
+
 /// Escapes text for XML character data and attributes.
 pub fn xml(s: &str) -> String {
     s.replace('&', "&amp;")

@@ -22,6 +22,32 @@ use crate::spec::{Body, Bound, SeriesSpec, SolverId, SolverSpec, TimeGrid};
 
 pub use series::{DEFAULT_MIN_DENOMINATOR, DEFAULT_ORDER};
 
+/// Deserializes TOML `text` into `T`, unknown keys and wrong types refused as
+/// [`InputError::Schema`] naming `source`, the key path, and the parser's line and column:
+/// the one reader of scenario and sweep files.
+pub fn from_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    source: &str,
+) -> Result<T, InputError> {
+    let deserializer = toml::Deserializer::parse(text).map_err(|e| InputError::Schema {
+        file: source.to_string(),
+        key: String::new(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let path = e.path().to_string();
+        InputError::Schema {
+            file: source.to_string(),
+            key: if path == "." || path.is_empty() {
+                String::new()
+            } else {
+                format!("in `{path}`: ")
+            },
+            message: e.into_inner().to_string().trim_end().to_string(),
+        }
+    })
+}
+
 /// A series left out of a sweep point because it does not exist there
 /// ([`Scenario::parse_point`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -141,24 +167,7 @@ impl Scenario {
     }
 
     fn raw(text: &str, source: &str) -> Result<raw::RawScenario, InputError> {
-        let deserializer = toml::Deserializer::parse(text).map_err(|e| InputError::Schema {
-            file: source.to_string(),
-            key: String::new(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
-        serde_path_to_error::deserialize(deserializer).map_err(|e| {
-            let path = e.path().to_string();
-            let key = if path == "." || path.is_empty() {
-                String::new()
-            } else {
-                format!("in `{path}`: ")
-            };
-            InputError::Schema {
-                file: source.to_string(),
-                key,
-                message: e.into_inner().to_string().trim_end().to_string(),
-            }
-        })
+        from_toml(text, source)
     }
 
     /// This scenario with a convergence study of `levels` levels (or none), checked as the

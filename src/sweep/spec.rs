@@ -172,25 +172,9 @@ struct RawRange {
     points: i64,
 }
 
-/// Parses sweep text; `file` names it in messages, `stem` is the default name.
+/// Parses sweep text; `file` names it in messages.
 pub(super) fn parse(text: &str, file: &str) -> Result<RawSweep, InputError> {
-    let deserializer = toml::Deserializer::parse(text).map_err(|e| InputError::Schema {
-        file: file.to_string(),
-        key: String::new(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    serde_path_to_error::deserialize(deserializer).map_err(|e| {
-        let path = e.path().to_string();
-        InputError::Schema {
-            file: file.to_string(),
-            key: if path == "." || path.is_empty() {
-                String::new()
-            } else {
-                format!("in `{path}`: ")
-            },
-            message: e.into_inner().to_string().trim_end().to_string(),
-        }
-    })
+    crate::scenario::from_toml(text, file)
 }
 
 fn invalid(file: &str, key: &str, value: impl std::fmt::Display, rule: &str) -> InputError {

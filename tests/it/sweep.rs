@@ -59,6 +59,30 @@ fn run_sweep(file: &Path, out: &Path, extra: &[&str]) -> assert_cmd::assert::Ass
         .assert()
 }
 
+/// The rows a finished sweep `file` wrote into `out`.
+fn rows_of(file: &Path, out: &Path) -> Vec<sweep::Row> {
+    let plan = sweep::plan(sweep::read(file).unwrap()).unwrap();
+    let csv = out.join(&plan.sweep.name).join("points.csv");
+    rows::decode(&plan.sweep, &read(&csv), "points.csv").unwrap()
+}
+
+/// The row of `solver` at `point`.
+fn row<'r>(rows: &'r [sweep::Row], point: usize, solver: &str) -> &'r sweep::Row {
+    rows.iter()
+        .find(|r| r.point == point && r.solver.as_str() == solver)
+        .unwrap_or_else(|| panic!("no row for {solver} at point {point}"))
+}
+
+/// Every file `files` of sweep `name` is the same in folders `a` and `b`.
+fn assert_same(a: &Path, b: &Path, name: &str, files: &[&str], what: &str) {
+    for f in files {
+        assert!(
+            read(&a.join(name).join(f)) == read(&b.join(name).join(f)),
+            "{name}/{f}: {what}"
+        );
+    }
+}
+
 fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -101,15 +125,8 @@ fn one_worker_two_workers_and_three_merged_shards_give_the_same_bytes() {
         .args(["sweep-merge", c.join("same").to_str().unwrap()])
         .assert()
         .success();
-    for f in OUTPUTS {
-        let one = read(&a.join("same").join(f));
-        assert_eq!(one, read(&b.join("same").join(f)), "{f}: --jobs 1 vs 2");
-        assert_eq!(
-            one,
-            read(&c.join("same").join(f)),
-            "{f}: unsharded vs merged"
-        );
-    }
+    assert_same(&a, &b, "same", &OUTPUTS, "--jobs 1 vs 2");
+    assert_same(&a, &c, "same", &OUTPUTS, "unsharded vs merged");
 }
 
 #[test]
@@ -193,13 +210,14 @@ lin = { from = 0.05, to = 0.12, points = 8 }
     );
     assert!(!killed.join("kill/summary.json").exists());
     run_sweep(&file, &killed, &["--jobs", "2"]).success();
-    for f in ["points.csv", "summary.json", "report.md", "errors.svg"] {
-        assert_eq!(
-            read(&whole.join("kill").join(f)),
-            read(&killed.join("kill").join(f)),
-            "{f}"
-        );
-    }
+    let files = ["points.csv", "summary.json", "report.md", "errors.svg"];
+    assert_same(
+        &whole,
+        &killed,
+        "kill",
+        &files,
+        "uninterrupted vs killed and resumed",
+    );
 }
 
 #[test]
@@ -452,18 +470,8 @@ values = [0.03]
     let file = sweep_file(dir.path(), "fails", "paper-h200", body);
     let out = dir.path().join("out");
     run_sweep(&file, &out, &[]).success();
-    let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
-    let got = rows::decode(
-        &plan.sweep,
-        &read(&out.join("fails/points.csv")),
-        "points.csv",
-    )
-    .unwrap();
-    let status = |p: usize, s: &str| {
-        got.iter()
-            .find(|r| r.point == p && r.solver.as_str() == s)
-            .unwrap()
-    };
+    let got = rows_of(&file, &out);
+    let status = |p: usize, s: &str| row(&got, p, s);
     for s in ["reference", "series-printed", "series-small-forcing"] {
         let r = status(1, s);
         assert_eq!(r.status, Status::Refused, "point 1 {s}");
@@ -489,27 +497,15 @@ values = [9.81, 200.0]
 "#;
     let file = sweep_file(dir.path(), "slack", "slack-string", body);
     run_sweep(&file, &out, &[]).success();
-    let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
-    let got = rows::decode(
-        &plan.sweep,
-        &read(&out.join("slack/points.csv")),
-        "points.csv",
-    )
-    .unwrap();
-    let slack = got
-        .iter()
-        .find(|r| r.point == 1 && r.solver.as_str() == "rk4")
-        .unwrap();
+    let got = rows_of(&file, &out);
+    let slack = row(&got, 1, "rk4");
     assert_eq!(slack.status, Status::Failed);
     assert!(slack.message.contains("goes slack"), "{}", slack.message);
     assert!(
         slack.errors.is_some(),
         "a slack point keeps the errors it measured"
     );
-    let taut = got
-        .iter()
-        .find(|r| r.point == 2 && r.solver.as_str() == "rk4")
-        .unwrap();
+    let taut = row(&got, 2, "rk4");
     assert_eq!(taut.status, Status::Ok, "{}", taut.message);
 
     let body = r#"solvers = ["rk4"]
@@ -522,28 +518,13 @@ values = [9.81, 1e5]
 "#;
     let file = sweep_file(dir.path(), "diverge", "moderate", body);
     run_sweep(&file, &out, &[]).success();
-    let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
-    let got = rows::decode(
-        &plan.sweep,
-        &read(&out.join("diverge/points.csv")),
-        "points.csv",
-    )
-    .unwrap();
-    let stable = got
-        .iter()
-        .find(|r| r.point == 1 && r.solver.as_str() == "rk4")
-        .unwrap();
+    let got = rows_of(&file, &out);
+    let stable = row(&got, 1, "rk4");
     assert_eq!(stable.status, Status::Ok);
-    let diverged = got
-        .iter()
-        .find(|r| r.point == 2 && r.solver.as_str() == "rk4")
-        .unwrap();
+    let diverged = row(&got, 2, "rk4");
     assert_eq!(diverged.status, Status::Failed);
     assert!(diverged.errors.is_none());
-    let reference = got
-        .iter()
-        .find(|r| r.point == 2 && r.solver.as_str() == "reference")
-        .unwrap();
+    let reference = row(&got, 2, "reference");
     assert_eq!(reference.status, Status::Ok);
 }
 
@@ -564,13 +545,7 @@ values = [0.01, 0.03]
     let file = sweep_file(dir.path(), "hatch", "paper-h200", body);
     let out = dir.path().join("out");
     run_sweep(&file, &out, &[]).success();
-    let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
-    let got = rows::decode(
-        &plan.sweep,
-        &read(&out.join("hatch/points.csv")),
-        "points.csv",
-    )
-    .unwrap();
+    let got = rows_of(&file, &out);
     for solver in ["series-printed", "series-small-forcing"] {
         let svg = String::from_utf8(read(&out.join(format!("hatch/map-{solver}.svg")))).unwrap();
         let count = |status: Status| {

@@ -10,7 +10,7 @@ use super::{
     CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, shown, tables, verdict,
 };
 use crate::analysis::Analysis;
-use crate::render::{style, xml};
+use crate::render::{html_head, style, xml};
 
 /// At most this many animation frames are embedded.
 const MAX_FRAMES: usize = 600;
@@ -18,15 +18,10 @@ const MAX_FRAMES: usize = 600;
 pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> String {
     let sc = &a.scenario;
     let mut s = String::new();
-    s.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
-    let _ = writeln!(s, "<title>solidpend report: {}</title>", xml(&sc.name));
-    s.push_str(
-        "<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#111}\
-         table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}\
-         td.text,th.text{text-align:left}img{max-width:100%;height:auto}\
-         td.pass{background:#e3f4e3}td.fail{background:#f8d7d7}td.skip{color:#777}\
-         @media print{#animation{display:none}}</style>\n</head>\n<body>\n",
-    );
+    s.push_str(&html_head(
+        &format!("solidpend report: {}", sc.name),
+        "@media print{#animation{display:none}}",
+    ));
     let _ = writeln!(s, "<h1>solidpend report: {}</h1>", xml(&sc.name));
     if let Some(d) = &sc.description {
         let _ = writeln!(s, "<p>{}</p>", xml(d));

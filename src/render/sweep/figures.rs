@@ -198,6 +198,21 @@ const MARGIN_B: f64 = 56.0;
 const BAR_W: f64 = 130.0;
 const LEGEND_H: f64 = 110.0;
 
+/// An SVG of `w` x `h` px with the hatch patterns defined, a white background and `title`.
+fn svg_start(w: f64, h: f64, title: &str) -> String {
+    let mut s = String::new();
+    svg_open(&mut s, w, h);
+    text(
+        &mut s,
+        MARGIN_L,
+        22.0,
+        "start",
+        " font-size=\"15\" font-weight=\"bold\"",
+        title,
+    );
+    s
+}
+
 fn svg_open(s: &mut String, w: f64, h: f64) {
     let _ = writeln!(
         s,
@@ -233,14 +248,9 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
     let bar_x = MARGIN_L + cols as f64 * (PANEL_W + GAP) - GAP + 28.0;
     let width = (bar_x + BAR_W).max(800.0);
     let height = MARGIN_T + nrows as f64 * (PANEL_H + MARGIN_B + 24.0) + LEGEND_H;
-    let mut s = String::new();
-    svg_open(&mut s, width, height);
-    text(
-        &mut s,
-        MARGIN_L,
-        22.0,
-        "start",
-        " font-size=\"15\" font-weight=\"bold\"",
+    let mut s = svg_start(
+        width,
+        height,
         &format!("{solver}: {}", metric_label(sweep.metric)),
     );
     text(
@@ -628,14 +638,9 @@ pub fn curves(sweep: &Sweep, rows: &[Row], summary: &Summary) -> String {
     let (x0, y0) = (left, MARGIN_T + 8.0);
     let px = |v: f64| x0 + (scale(axis, v) - cells.lo()) / (cells.hi() - cells.lo()) * plot_w;
     let py = |l: f64| y0 + plot_h - (l - lo) / (hi - lo) * plot_h;
-    let mut s = String::new();
-    svg_open(&mut s, width, height);
-    text(
-        &mut s,
-        MARGIN_L,
-        22.0,
-        "start",
-        " font-size=\"15\" font-weight=\"bold\"",
+    let mut s = svg_start(
+        width,
+        height,
         &format!("{}: {}", sweep.name, metric_label(sweep.metric)),
     );
     // Decade grid and labels.

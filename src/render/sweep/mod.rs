@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 use serde_json::{Value, json};
 
 use crate::render::table::{Cell, Table};
-use crate::render::{sig, xml};
+use crate::render::{html_head, sig, xml};
 use crate::spec::Metric;
 use crate::sweep::summary::{DOMAIN_LARGE, DOMAIN_SMALL, Region, Summary, THRESHOLDS};
 use crate::sweep::{Row, Status, Sweep, Target};
@@ -370,14 +370,7 @@ fn markdown(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, Str
 
 fn html(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, String)]) -> String {
     let mut s = String::new();
-    s.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
-    let _ = writeln!(s, "<title>solidpend sweep: {}</title>", xml(&sweep.name));
-    s.push_str(
-        "<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#111}\
-         table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}\
-         td.text,th.text{text-align:left}img{max-width:100%;height:auto}\
-         td.pass{background:#e3f4e3}td.fail{background:#f8d7d7}td.skip{color:#777}</style>\n</head>\n<body>\n",
-    );
+    s.push_str(&html_head(&format!("solidpend sweep: {}", sweep.name), ""));
     let _ = writeln!(s, "<h1>solidpend sweep: {}</h1>", xml(&sweep.name));
     if let Some(d) = &sweep.description {
         let _ = writeln!(s, "<p>{}</p>", xml(d));
