@@ -31,10 +31,22 @@ pub use spec::{Axis, Group, Sweep, Target};
 /// the one that started, and rebuilt without the files.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Record {
+    /// The build that started the sweep: rows from another build may differ, so a resume or a
+    /// merge across builds is refused.
+    pub solidpend: String,
     pub sweep_file: String,
     pub sweep_text: String,
     pub base_file: String,
     pub base_text: String,
+}
+
+/// This build: the version and, from a checkout, the git commit.
+pub fn build() -> String {
+    format!(
+        "solidpend {} (commit {})",
+        env!("CARGO_PKG_VERSION"),
+        option_env!("SOLIDPEND_GIT_COMMIT").unwrap_or("unknown: not built from a checkout")
+    )
 }
 
 /// A sweep with every point built and validated.
@@ -62,6 +74,7 @@ pub fn read(path: &Path) -> Result<Record, InputError> {
         rule: format!("cannot read {base_file} (relative to the sweep file): {e}"),
     })?;
     Ok(Record {
+        solidpend: build(),
         sweep_file,
         sweep_text,
         base_file,
@@ -129,6 +142,12 @@ pub fn difference(started: &Plan, now: &Plan) -> Option<String> {
     }
     if a.set != b.set {
         return Some("[set]: its keys or values changed".into());
+    }
+    if started.record.solidpend != now.record.solidpend {
+        return Some(format!(
+            "it was started by {}, and this is {}: rows from two builds may differ",
+            started.record.solidpend, now.record.solidpend
+        ));
     }
     if started.record.base_text != now.record.base_text {
         return Some(format!(

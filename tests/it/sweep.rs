@@ -238,6 +238,24 @@ fn a_changed_sweep_is_refused_naming_the_difference_and_nothing_changes() {
     assert!(err.contains("axis[1]"), "{err}");
     assert!(err.contains("0.02"), "{err}");
     assert_eq!(read(&out.join("changed/points.csv")), before);
+    // The same sweep file, but a folder another build started: its rows may differ.
+    std::fs::write(&file, text).unwrap();
+    let record = out.join("changed/sweep.json");
+    let json = String::from_utf8(read(&record)).unwrap();
+    let build = sweep::build();
+    assert!(json.contains(&build), "{json}");
+    std::fs::write(
+        &record,
+        json.replace(&build, "solidpend 0.0.1 (commit 0123abc)"),
+    )
+    .unwrap();
+    let assert = run_sweep(&file, &out, &[]).code(2);
+    let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+    assert!(
+        err.contains("started by solidpend 0.0.1 (commit 0123abc)"),
+        "{err}"
+    );
+    assert_eq!(read(&out.join("changed/points.csv")), before);
 }
 
 /// Every bad input exits 2, names the file, key and value, and writes nothing.
