@@ -13,11 +13,34 @@ use solidpend::spec::SolverId;
 use super::progress::Progress;
 use super::{CliError, Format, load_all};
 
+/// `--junit PATH` may not be a folder or one of the scenarios being read.
+fn check_junit(path: &Path, scenarios: &[PathBuf]) -> Result<(), CliError> {
+    let refuse = |why: &str| {
+        Err(CliError::Input(solidpend::error::InputError::Argument {
+            message: format!("--junit {}: {why}", path.display()),
+        }))
+    };
+    if path.is_dir() {
+        return refuse("is a folder; give the XML file's name");
+    }
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if scenarios.iter().any(|s| same(s, path)) {
+        return refuse("is one of the scenario files being checked; it would be overwritten");
+    }
+    Ok(())
+}
+
 pub(super) fn check_command(
     paths: &[PathBuf],
     format: Format,
     junit: Option<&Path>,
 ) -> Result<(), CliError> {
+    if let Some(path) = junit {
+        check_junit(path, paths)?;
+    }
     let prepared = load_all(paths)?
         .into_iter()
         .map(|s| analysis::prepare(s, None))
@@ -88,8 +111,13 @@ pub(super) fn convergence_command(
         StudyError::Solve(e) => CliError::Solve(e),
     })?;
     let name = prepared.scenario.name.clone();
-    let files = render::convergence::figures(&study);
-    let dir = out.join(&name);
+    // Beside the scenario's folder, never in it: `run` replaces DIR/<name>/ whole and would
+    // delete them. One file per solver and plot, so studies of several solvers coexist.
+    let dir = out.join(format!("{name}-convergence"));
+    let files: Vec<(String, Vec<u8>)> = render::convergence::figures(&study)
+        .into_iter()
+        .map(|(f, bytes)| (format!("{solver}-{f}"), bytes))
+        .collect();
     for (file, bytes) in &files {
         output::write_file(&dir.join(file), bytes)?;
     }

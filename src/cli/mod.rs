@@ -59,7 +59,7 @@ enum Command {
         junit: Option<PathBuf>,
     },
     /// Rerun a fixed-step solver at dt, dt/2, ... and report the error and observed order per
-    /// level, with convergence and work-precision plots written to DIR/<name>/.
+    /// level, with convergence and work-precision plots written to DIR/<name>-convergence/.
     Convergence {
         scenario: PathBuf,
         /// The solver to refine (rk4, paper-ode or a rapier formulation); default rk4.

@@ -13,6 +13,7 @@ mod goldens;
 mod helpers;
 mod layering;
 mod model;
+mod output;
 mod periodic;
 mod registry;
 mod report;

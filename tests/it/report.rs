@@ -280,8 +280,10 @@ fn convergence_prints_orders_and_writes_plots() {
         .collect();
     assert_eq!(orders.len(), 2, "{text}");
     assert!(orders.iter().all(|o| (o - 4.0).abs() < 0.3), "{text}");
-    for f in ["convergence.svg", "work-precision.svg"] {
-        xml_texts(&std::fs::read_to_string(dir.path().join("fixed-anchor").join(f)).unwrap());
+    for f in ["rk4-convergence.svg", "rk4-work-precision.svg"] {
+        xml_texts(
+            &std::fs::read_to_string(dir.path().join("fixed-anchor-convergence").join(f)).unwrap(),
+        );
     }
 }
 
