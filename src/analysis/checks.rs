@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::metrics::ErrorMetrics;
-use crate::spec::{Bound, SolverId};
+use crate::spec::{Bound, Metric, SolverId};
 
 /// Whether a bound held.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -15,6 +15,9 @@ pub enum CheckStatus {
     Fail,
     /// The bound's solver was not selected for this run (`--solvers`).
     NotRun,
+    /// A relative bound on a quantity the reference holds at exactly zero: a relative error
+    /// has no meaning there. Counts as a failure: the bound cannot be checked as written.
+    Undefined,
 }
 
 /// A bound and what was measured.
@@ -28,16 +31,38 @@ pub struct CheckResult {
     /// What the bound guards: an agreement (an upper limit) or a known disagreement that must
     /// stay visible (a lower limit only).
     pub guards: &'static str,
+    /// When the bound's solver failed: its failure, in one sentence.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
 }
 
 impl CheckResult {
     pub fn passed(&self) -> bool {
         self.status == CheckStatus::Pass
     }
+
+    /// Why a bound could not be checked, in the user's terms.
+    pub fn note(&self) -> Option<String> {
+        if let Some(f) = &self.failure {
+            return Some(f.clone());
+        }
+        (self.status == CheckStatus::Undefined).then(|| {
+            format!(
+                "undefined: the reference's {} is identically zero, so its relative error has \
+                 no meaning; bound it with metric = \"max-abs\"",
+                self.bound.quantity
+            )
+        })
+    }
 }
 
-/// Evaluates every bound against the metrics of the solvers that ran.
-pub fn evaluate(bounds: &[Bound], errors: &[(SolverId, ErrorMetrics)]) -> Vec<CheckResult> {
+/// Evaluates every bound against the metrics of the solvers that ran; a bound on a solver
+/// that failed fails, naming the failure.
+pub fn evaluate(
+    bounds: &[Bound],
+    errors: &[(SolverId, ErrorMetrics)],
+    failed: &[super::SolverFailure],
+) -> Vec<CheckResult> {
     bounds
         .iter()
         .map(|b| {
@@ -45,7 +70,12 @@ pub fn evaluate(bounds: &[Bound], errors: &[(SolverId, ErrorMetrics)]) -> Vec<Ch
                 .iter()
                 .find(|(id, _)| *id == b.solver)
                 .map(|(_, e)| e.get(b.quantity).get(b.metric));
+            let failure = failed
+                .iter()
+                .find(|f| f.solver == b.solver && measured.is_none())
+                .map(super::SolverFailure::sentence);
             let status = match measured {
+                None if failure.is_some() => CheckStatus::Fail,
                 None => CheckStatus::NotRun,
                 Some(v)
                     if v.is_finite()
@@ -54,6 +84,7 @@ pub fn evaluate(bounds: &[Bound], errors: &[(SolverId, ErrorMetrics)]) -> Vec<Ch
                 {
                     CheckStatus::Pass
                 }
+                Some(v) if v.is_nan() && b.metric == Metric::Relative => CheckStatus::Undefined,
                 Some(_) => CheckStatus::Fail,
             };
             CheckResult {
@@ -65,6 +96,7 @@ pub fn evaluate(bounds: &[Bound], errors: &[(SolverId, ErrorMetrics)]) -> Vec<Ch
                 } else {
                     "an agreement"
                 },
+                failure,
             }
         })
         .collect()

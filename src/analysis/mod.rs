@@ -135,6 +135,36 @@ pub struct Compared {
     pub convergence: Option<Convergence>,
 }
 
+/// A solver that failed while the others ran on: which, when, and why (the message names the
+/// quantity that stopped being finite, or the integrator's reason).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SolverFailure {
+    pub solver: SolverId,
+    /// The sample time at which it failed, s.
+    pub t_s: f64,
+    pub message: String,
+}
+
+impl SolverFailure {
+    fn of(e: SolveError, solver: SolverId) -> SolverFailure {
+        match e {
+            SolveError::Failed { t_s, message, .. } => SolverFailure {
+                solver,
+                t_s,
+                message,
+            },
+        }
+    }
+
+    /// One sentence for the report, the console and a failed check.
+    pub fn sentence(&self) -> String {
+        format!(
+            "{} failed at t = {} s: {}",
+            self.solver, self.t_s, self.message
+        )
+    }
+}
+
 /// Everything known about one finished scenario.
 #[derive(Clone, Debug)]
 pub struct Analysis {
@@ -148,6 +178,8 @@ pub struct Analysis {
     pub amplitudes: [f64; 4],
     /// Every other solver that ran, in registry order.
     pub compared: Vec<Compared>,
+    /// The solvers that failed; the others' results are complete without them.
+    pub failed: Vec<SolverFailure>,
     /// The paper's own ODE against its printed series, when both ran: how closely the paper's
     /// two solutions agree with each other (their own "full agreement").
     pub paper_ode_vs_printed: Option<ErrorMetrics>,
@@ -234,15 +266,22 @@ pub fn execute(
     on_solver: &mut dyn FnMut(SolverId),
 ) -> Result<Analysis, SolveError> {
     let problem = prepared.problem();
-    let mut runs = Vec::with_capacity(prepared.specs.len());
-    for spec in &prepared.specs {
-        on_solver(spec.id());
-        runs.push(SolverRun::run(spec, &problem)?);
-    }
-    let mut runs = runs.into_iter();
-    let reference = runs
-        .next()
+    let (reference_spec, others) = prepared
+        .specs
+        .split_first()
         .expect("the reference always runs (prepare puts it first)");
+    // Without the reference nothing can be compared: its failure is the scenario's.
+    on_solver(reference_spec.id());
+    let reference = SolverRun::run(reference_spec, &problem)?;
+    let mut failed = Vec::new();
+    let mut runs = Vec::with_capacity(others.len());
+    for spec in others {
+        on_solver(spec.id());
+        match SolverRun::run(spec, &problem) {
+            Ok(run) => runs.push(run),
+            Err(e) => failed.push(SolverFailure::of(e, spec.id())),
+        }
+    }
     let amplitudes = metrics::amplitudes(&reference.trajectory.states);
     let levels = prepared.scenario.convergence_levels;
     let yardstick = match levels {
@@ -253,34 +292,42 @@ pub fn execute(
         )?),
         None => None,
     };
-    let compared: Vec<Compared> = runs
-        .map(|run| {
-            let convergence = match (levels, run.spec.dt_s()) {
-                (Some(levels), Some(_)) => {
-                    on_solver(run.id());
-                    Some(convergence::study(
-                        &problem,
-                        &reference.trajectory.states,
-                        &amplitudes,
-                        yardstick.unwrap_or(0.0),
-                        &run.spec,
-                        &run.trajectory,
-                        levels,
-                    )?)
-                }
-                _ => None,
-            };
-            Ok(Compared {
-                error: metrics::against(
+    let mut compared: Vec<Compared> = Vec::with_capacity(runs.len());
+    for run in runs {
+        let convergence = match (levels, run.spec.dt_s()) {
+            (Some(levels), Some(_)) => {
+                on_solver(run.id());
+                match convergence::study(
+                    &problem,
                     &reference.trajectory.states,
-                    &run.trajectory.states,
                     &amplitudes,
-                ),
-                convergence,
-                run,
-            })
-        })
-        .collect::<Result<_, SolveError>>()?;
+                    yardstick.unwrap_or(0.0),
+                    &run.spec,
+                    &run.trajectory,
+                    levels,
+                ) {
+                    Ok(study) => Some(study),
+                    // The run itself holds; only its refinement failed: keep the run.
+                    Err(e) => {
+                        let mut f = SolverFailure::of(e, run.id());
+                        f.message = format!("its convergence study failed: {}", f.message);
+                        failed.push(f);
+                        None
+                    }
+                }
+            }
+            _ => None,
+        };
+        compared.push(Compared {
+            error: metrics::against(
+                &reference.trajectory.states,
+                &run.trajectory.states,
+                &amplitudes,
+            ),
+            convergence,
+            run,
+        });
+    }
     let errors: Vec<(SolverId, ErrorMetrics)> =
         compared.iter().map(|c| (c.run.id(), c.error)).collect();
     let states = |id| {
@@ -311,7 +358,7 @@ pub fn execute(
             &prepared.scenario.params,
         )
     }));
-    let checks = checks::evaluate(&prepared.scenario.checks, &errors);
+    let checks = checks::evaluate(&prepared.scenario.checks, &errors, &failed);
     Ok(Analysis {
         scenario: prepared.scenario,
         initial: prepared.initial,
@@ -319,6 +366,7 @@ pub fn execute(
         reference,
         amplitudes,
         compared,
+        failed,
         paper_ode_vs_printed,
         warnings: all_warnings,
         checks,

@@ -23,6 +23,8 @@ fn check_junit(path: &Path, scenarios: &[PathBuf]) -> Result<(), CliError> {
     if path.is_dir() {
         return refuse("is a folder; give the XML file's name");
     }
+    let parent = path.parent().unwrap_or(Path::new("."));
+    super::check_writable(parent, "--junit's folder")?;
     let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
         _ => false,
@@ -94,6 +96,13 @@ pub(super) fn check_command(
     if failed > 0 {
         return Err(CliError::ChecksFailed);
     }
+    let solvers_failed: usize = analyses.iter().map(|a| a.failed.len()).sum();
+    if solvers_failed > 0 {
+        for f in analyses.iter().flat_map(|a| &a.failed) {
+            eprintln!("warning: {}", f.sentence());
+        }
+        return Err(CliError::SolversFailed(solvers_failed));
+    }
     Ok(())
 }
 
@@ -104,6 +113,7 @@ pub(super) fn convergence_command(
     out: &Path,
     format: Format,
 ) -> Result<(), CliError> {
+    super::check_writable(out, "--out")?;
     let scenario = Scenario::load(path)?;
     let prepared = analysis::prepare(scenario, Some(&[]))?;
     let study = solidpend::convergence::study(&prepared, solver, levels).map_err(|e| match e {

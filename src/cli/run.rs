@@ -19,6 +19,7 @@ pub(super) fn run_command(
     format: Format,
 ) -> Result<(), CliError> {
     // Everything that can be refused is refused before anything runs or is written.
+    super::check_writable(out, "--out")?;
     let prepared = load_all(paths)?
         .into_iter()
         .map(|s| {
@@ -55,6 +56,7 @@ pub(super) fn run_command(
         reports.push((a, dir));
     }
     progress.finish();
+    let failed: usize = reports.iter().map(|(a, _)| a.failed.len()).sum();
     // Several scenarios: an index across them beside their folders.
     if reports.len() >= 2 {
         let analyses: Vec<_> = reports.iter().map(|(a, _)| a).collect();
@@ -79,6 +81,9 @@ pub(super) fn run_command(
                 serde_json::to_string_pretty(&all).expect("serializable")
             );
         }
+    }
+    if failed > 0 {
+        return Err(CliError::SolversFailed(failed));
     }
     Ok(())
 }

@@ -155,6 +155,7 @@ pub(super) fn sweep_command(
         Some(j) => j,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    super::check_writable(out, "--out")?;
     let plan = sweep::plan(sweep::read(path)?)?;
     let folder = out.join(&plan.sweep.name);
     let resumed = check_record(&folder, &plan)?;

@@ -15,6 +15,9 @@ use crate::spec::Quantity;
 pub fn run_text(a: &Analysis, dir: &Path) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{}  ->  {}", a.scenario.name, dir.display());
+    for f in &a.failed {
+        let _ = writeln!(s, "  FAILED: {}", f.sentence());
+    }
     let x = a.initial;
     match &a.orbit {
         Some(o) => {

@@ -45,9 +45,10 @@ pub fn render(scenarios: &[(&str, &[CheckResult])]) -> String {
             if r.passed() {
                 s.push_str("/>\n");
             } else {
-                let measured = r
-                    .measured
-                    .map_or("nothing (not run)".into(), |v| format!("{v:e}"));
+                let measured = r.note().unwrap_or_else(|| {
+                    r.measured
+                        .map_or("nothing (not run)".into(), |v| format!("{v:e}"))
+                });
                 let _ = writeln!(
                     s,
                     ">\n      <failure message=\"measured {}, bound {}\"/>\n    </testcase>",

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::Invocation;
 use crate::analysis::{
-    Analysis, CheckResult, Convergence, DiagnosticSummary, ErrorMetrics, Warning,
+    Analysis, CheckResult, Convergence, DiagnosticSummary, ErrorMetrics, SolverFailure, Warning,
 };
 use crate::model::{Groups, State};
 use crate::periodic::PeriodicOrbit;
@@ -26,6 +26,8 @@ struct Summary<'a> {
     warnings: &'a [Warning],
     checks: &'a [CheckResult],
     solvers: Vec<SolverOut<'a>>,
+    /// The solvers that failed (solver, t_s, message); empty when every one ran.
+    failed: &'a [SolverFailure],
 }
 
 #[derive(Serialize)]
@@ -92,6 +94,7 @@ fn summary(a: &Analysis) -> Summary<'_> {
         .collect();
     Summary {
         solidpend_version: env!("CARGO_PKG_VERSION"),
+        failed: &a.failed,
         scenario: &a.scenario,
         groups: GroupsOut {
             omega_n: groups.omega_n(),

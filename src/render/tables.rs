@@ -229,6 +229,7 @@ pub fn status_text(r: &CheckResult) -> &'static str {
         CheckStatus::Pass => "pass",
         CheckStatus::Fail => "FAIL",
         CheckStatus::NotRun => "not run",
+        CheckStatus::Undefined => "UNDEFINED",
     }
 }
 
@@ -246,12 +247,15 @@ pub fn checks(results: &[(&str, &CheckResult)], scenario: bool) -> Table {
             CheckStatus::Pass => "pass",
             CheckStatus::Fail => "fail",
             CheckStatus::NotRun => "skip",
+            CheckStatus::Undefined => "fail",
         };
         let mut row: Vec<Cell> = vec![
             r.bound.solver.as_str().into(),
             r.bound.quantity.name().into(),
             r.bound.metric.name().into(),
-            r.measured.map_or("-".to_string(), sig).into(),
+            r.note()
+                .unwrap_or_else(|| r.measured.map_or("-".to_string(), sig))
+                .into(),
             r.bound.text().into(),
             r.guards.into(),
             Cell::with_class(status_text(r), class),

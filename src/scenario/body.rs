@@ -2,7 +2,7 @@
 //! `[body.shape]` whose outline is checked (kind, sizes, convexity, attachment point) before
 //! parry2d computes its mass properties.
 
-use super::raw::{RawBody, RawShapeKind};
+use super::raw::{Pair, RawBody, RawShapeKind};
 use super::rules::Check;
 use crate::error::InputError;
 use crate::spec::{self, Body, Shape, ShapeKind};
@@ -26,7 +26,7 @@ pub(super) fn body(c: &Check, raw: RawBody) -> Result<(Body, f64, f64, f64), Inp
             }
             let kind = shape_kind(c, s.kind, s.radius, s.half_extents, s.points)?;
             let density = c.positive("body.shape.density", s.density)?;
-            let attach = c.point("body.shape.attach", s.attach)?;
+            let attach = c.point("body.shape.attach", s.attach.0)?;
             let shape = Shape::new(kind, density, attach);
             let h = shape.com_distance();
             if h <= 1e-9 * shape_size(&shape) {
@@ -38,6 +38,21 @@ pub(super) fn body(c: &Check, raw: RawBody) -> Result<(Body, f64, f64, f64), Inp
                         shape.com[0], shape.com[1]
                     ),
                 ));
+            }
+            // parry's mass properties, checked as if given directly: a huge density or outline
+            // can overflow them, a degenerate one can make them zero.
+            for (key, v) in [
+                ("body.shape (its mass, density x area)", shape.mass),
+                ("body.shape (its moment of inertia about C)", shape.inertia),
+                ("body.shape (h = |attach - C|)", h),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(c.invalid(
+                        key,
+                        v,
+                        "must be finite and > 0: the shape's size and density are out of range",
+                    ));
+                }
             }
             Ok((Body::Shape(shape.clone()), shape.mass, shape.inertia, h))
         }
@@ -83,8 +98,8 @@ fn shape_kind(
     c: &Check,
     kind: RawShapeKind,
     radius: Option<f64>,
-    half_extents: Option<[f64; 2]>,
-    points: Option<Vec<[f64; 2]>>,
+    half_extents: Option<Pair>,
+    points: Option<Vec<Pair>>,
 ) -> Result<ShapeKind, InputError> {
     let unused = |key: &str, present: bool| -> Result<(), InputError> {
         if present {
@@ -112,7 +127,9 @@ fn shape_kind(
         RawShapeKind::Cuboid => {
             unused("body.shape.radius", radius.is_some())?;
             unused("body.shape.points", points.is_some())?;
-            let [hx, hy] = half_extents.ok_or_else(|| required("body.shape.half_extents"))?;
+            let [hx, hy] = half_extents
+                .ok_or_else(|| required("body.shape.half_extents"))?
+                .0;
             Ok(ShapeKind::Cuboid {
                 half_extents: [
                     c.positive("body.shape.half_extents[0]", hx)?,
@@ -123,7 +140,11 @@ fn shape_kind(
         RawShapeKind::Polygon => {
             unused("body.shape.radius", radius.is_some())?;
             unused("body.shape.half_extents", half_extents.is_some())?;
-            let mut pts = points.ok_or_else(|| required("body.shape.points"))?;
+            let mut pts: Vec<[f64; 2]> = points
+                .ok_or_else(|| required("body.shape.points"))?
+                .into_iter()
+                .map(|p| p.0)
+                .collect();
             if pts.len() < 3 {
                 return Err(c.invalid(
                     "body.shape.points",

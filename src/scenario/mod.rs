@@ -22,6 +22,53 @@ use crate::spec::{Body, Bound, SeriesSpec, SolverId, SolverSpec, TimeGrid};
 
 pub use series::{DEFAULT_MIN_DENOMINATOR, DEFAULT_ORDER};
 
+/// The largest scenario or sweep file read, bytes: the largest shipped file is under 5 KiB.
+pub const MAX_INPUT_BYTES: u64 = 1 << 20;
+
+/// Reads an input file (a scenario or a sweep): only a regular file of at most
+/// [`MAX_INPUT_BYTES`], as UTF-8. A device, a pipe or a folder is refused before a byte is
+/// read, so `run /dev/zero` cannot exhaust memory.
+pub fn read_input(path: &Path) -> Result<String, InputError> {
+    use std::io::Read as _;
+    let file = path.display().to_string();
+    let refuse = |rule: String| InputError::Argument {
+        message: format!("{file}: {rule}"),
+    };
+    let meta = std::fs::metadata(path).map_err(|source| InputError::Read {
+        file: file.clone(),
+        source,
+    })?;
+    if !meta.is_file() {
+        return Err(refuse(
+            "not a regular file (a folder, device or pipe); give a .toml file".into(),
+        ));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(refuse(format!(
+            "{} bytes; an input file may hold at most {MAX_INPUT_BYTES} (1 MiB)",
+            meta.len()
+        )));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|source| InputError::Read {
+            file: file.clone(),
+            source,
+        })?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(refuse(format!(
+            "grew past {MAX_INPUT_BYTES} bytes while being read; an input file may hold at most 1 MiB"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        refuse(format!(
+            "not UTF-8 text (an invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
 /// Deserializes TOML `text` into `T`, unknown keys and wrong types refused as
 /// [`InputError::Schema`] naming `source`, the key path, and the parser's line and column:
 /// the one reader of scenario and sweep files.
@@ -58,7 +105,7 @@ pub struct SeriesRefusal {
     /// The key, the variant, the denominator and the threshold.
     pub message: String,
 }
-pub use validate::{DEFAULT_G, DEFAULT_REFERENCE, MAX_SAMPLES, MAX_STEPS, MAX_SUBSTEPS};
+pub use validate::{DEFAULT_G, DEFAULT_REFERENCE, MAX_NAME, MAX_SAMPLES, MAX_STEPS, MAX_SUBSTEPS};
 
 /// The scenario run when `solidpend run` is given none: the paper's rod with h = 200.
 pub const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/paper-h200.toml");
@@ -128,10 +175,7 @@ impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, InputError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
-            file: file.clone(),
-            source,
-        })?;
+        let text = read_input(path)?;
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
         Scenario::parse(&text, &file, stem.as_deref())
     }

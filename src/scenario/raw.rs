@@ -55,6 +55,24 @@ pub struct RawBody {
     pub shape: Option<RawShape>,
 }
 
+/// Exactly two numbers, `[x, y]`. serde's `[f64; 2]` reads the first two elements of a longer
+/// array and drops the rest without a word; this refuses a 3-D point or an extra element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pair(pub [f64; 2]);
+
+impl<'de> Deserialize<'de> for Pair {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Pair, D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        match v.as_slice() {
+            [x, y] => Ok(Pair([*x, *y])),
+            _ => Err(de::Error::invalid_length(
+                v.len(),
+                &"exactly 2 numbers [x, y] (a point or size in the plane)",
+            )),
+        }
+    }
+}
+
 /// The outline kinds a `[body.shape]` may name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, strum::Display)]
 #[serde(rename_all = "kebab-case")]
@@ -70,10 +88,10 @@ pub enum RawShapeKind {
 pub struct RawShape {
     pub kind: RawShapeKind,
     pub radius: Option<f64>,
-    pub half_extents: Option<[f64; 2]>,
-    pub points: Option<Vec<[f64; 2]>>,
+    pub half_extents: Option<Pair>,
+    pub points: Option<Vec<Pair>>,
     pub density: f64,
-    pub attach: [f64; 2],
+    pub attach: Pair,
 }
 
 #[derive(Debug, Deserialize)]

@@ -9,6 +9,16 @@ use crate::error::InputError;
 /// How close to an integer sample/dt and duration/sample must be, relative.
 pub const MULTIPLE_TOL: f64 = 1e-9;
 
+/// A number as a message shows it: as written for everyday sizes, in exponent form for very
+/// small or large ones (`1e-300`, not three hundred zeros).
+pub fn num(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 pub struct Check<'a> {
     pub file: &'a str,
 }
@@ -27,7 +37,7 @@ impl Check<'_> {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, "must be a finite number"))
+            Err(self.invalid(key, num(v), "must be a finite number"))
         }
     }
 
@@ -35,7 +45,7 @@ impl Check<'_> {
         if self.finite(key, v)? > 0.0 {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, "must be > 0"))
+            Err(self.invalid(key, num(v), "must be > 0"))
         }
     }
 
@@ -43,7 +53,7 @@ impl Check<'_> {
         if self.finite(key, v)? >= 0.0 {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, "must be >= 0"))
+            Err(self.invalid(key, num(v), "must be >= 0"))
         }
     }
 

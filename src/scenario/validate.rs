@@ -103,6 +103,7 @@ pub(super) fn validate(
         b,
         omega,
     };
+    derived(&c, &params)?;
     let groups = Groups::new(&params);
     let mut deferred = Vec::new();
     for r in series::guard(&groups, &series_config, &initial) {
@@ -143,6 +144,56 @@ pub(super) fn validate(
         &scenario,
     )?;
     Ok((scenario, deferred))
+}
+
+/// Every derived quantity a solver computes with, checked finite once here, so that inputs
+/// that are each finite but whose products overflow (a mass of 1e300 under g = 1e10) are
+/// refused by name instead of turning into NaN mid-run.
+fn derived(c: &Check, p: &Params) -> Result<(), InputError> {
+    let k2 = p.j / p.m;
+    let gr = Groups::new(p);
+    let quantities = [
+        ("m g h (the body's gravity torque scale)", p.m * p.g * p.h),
+        ("m g l (the string's gravity torque scale)", p.m * p.g * p.l),
+        (
+            "J + m h^2 (the body's inertia about O2)",
+            p.j + p.m * p.h * p.h,
+        ),
+        ("m l h (the coupling inertia)", p.m * p.l * p.h),
+        ("m l^2", p.m * p.l * p.l),
+        ("J/m + h^2", k2 + p.h * p.h),
+        (
+            "a w^2 (the anchor's horizontal acceleration)",
+            p.a * p.omega * p.omega,
+        ),
+        (
+            "b w^2 (the anchor's vertical acceleration)",
+            p.b * p.omega * p.omega,
+        ),
+        (
+            "m (a + b) w^2 (the anchor's force scale)",
+            p.m * (p.a + p.b) * p.omega * p.omega,
+        ),
+        ("omega_n^2 = g / (l w^2)", gr.omega_n2),
+        ("Omega^2 = g h / ((h^2 + J/m) w^2)", gr.big_omega2),
+        ("gamma = l^2 / (h^2 + J/m)", gr.gamma),
+        ("mu = h^2 / (h^2 + J/m)", gr.mu),
+        ("the mode frequencies", gr.nu_slow + gr.nu_fast),
+    ];
+    for (name, v) in quantities {
+        if !v.is_finite() {
+            return Err(c.invalid(
+                "(derived)",
+                format!("{name} = {v}"),
+                format!(
+                    "overflows or is undefined for g = {}, l = {}, m = {}, J = {}, h = {}, a = {}, \
+                     b = {}, w = {}: the inputs are out of a representable range",
+                    p.g, p.l, p.m, p.j, p.h, p.a, p.b, p.omega
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A convergence study's level count: within [`CONVERGENCE_LEVELS`], and its finest level
@@ -188,7 +239,31 @@ pub(super) fn convergence(
     Ok(Some(levels as u32))
 }
 
+/// The longest scenario or sweep name: it names a folder, and a file name may hold 255
+/// bytes, of which the staging folder's `.<name>.partial-<pid>-<random>` takes about 40 more.
+pub const MAX_NAME: usize = 200;
+
 fn name(c: &Check, name: Option<String>, stem: Option<&str>) -> Result<String, InputError> {
+    if let Some(n) = name.as_deref().or(stem)
+        && n.len() > MAX_NAME
+    {
+        return Err(c.invalid(
+            "name",
+            format!(
+                "\"{}...\" ({} characters)",
+                n.chars().take(20).collect::<String>(),
+                n.len()
+            ),
+            format!(
+                "must be at most {MAX_NAME} characters: it names the output folder{}",
+                if name.is_none() {
+                    " (taken from the file stem; set `name`)"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
     let valid = |s: &str| {
         !s.is_empty()
             && s.chars()
@@ -247,8 +322,8 @@ fn solvers(
     let raw = raw.unwrap_or_default();
     let reference = match raw.reference {
         Some(t) => Tolerances {
-            rtol: c.positive("solvers.reference.rtol", t.rtol)?,
-            atol: c.positive("solvers.reference.atol", t.atol)?,
+            rtol: tolerance(c, "solvers.reference.rtol", t.rtol, MIN_RTOL)?,
+            atol: tolerance(c, "solvers.reference.atol", t.atol, 0.0)?,
         },
         None => DEFAULT_REFERENCE,
     };
@@ -287,6 +362,35 @@ fn solvers(
         specs.extend(engine(c, e, dt_s)?);
     }
     Ok(specs)
+}
+
+/// The tightest reference rtol: doubles carry 1.1e-16 of relative round-off, DOP853 cannot
+/// control its error much below 100 of those, and the convergence yardstick reruns the
+/// reference at rtol/100. (At 1e-300 the crate's first step computes to zero.)
+pub const MIN_RTOL: f64 = 1e-14;
+/// The loosest reference tolerance: past this the reference is no yardstick.
+pub const MAX_TOL: f64 = 1e-2;
+
+fn tolerance(c: &Check, key: &str, v: f64, min: f64) -> Result<f64, InputError> {
+    let v = c.positive(key, v)?;
+    if v < min {
+        return Err(c.invalid(
+            key,
+            super::rules::num(v),
+            format!(
+                "must be at least {min:e}: doubles carry 1.1e-16 of relative round-off, and the \
+                 reference cannot control its error below about 100 of those"
+            ),
+        ));
+    }
+    if v > MAX_TOL {
+        return Err(c.invalid(
+            key,
+            super::rules::num(v),
+            format!("must be at most {MAX_TOL:e}: a looser reference is no yardstick"),
+        ));
+    }
+    Ok(v)
 }
 
 /// Substeps above this are far past where the engine's error stops improving.

@@ -90,7 +90,8 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
                 .rtol(tol.rtol)
                 .atol(tol.atol)
                 .max_steps(max_steps_per_interval);
-            if let Some(h) = h {
+            // The last interval's widest step, when it took one (the crate refuses h0 = 0).
+            if let Some(h) = h.filter(|h| *h > 0.0 && h.is_finite()) {
                 method = method.h0(h.min(t_next - t));
             }
             let widest_step = Cell::new(0.0);
@@ -131,6 +132,11 @@ fn describe<const N: usize>(e: &Error<f64, [f64; N]>, max_steps: usize) -> Strin
         ),
         Error::StepSize { .. } => "DOP853's step size underflowed".to_string(),
         Error::Stiffness { .. } => "DOP853 detected stiffness".to_string(),
+        Error::BadInput { msg } => format!(
+            "DOP853 refused its settings ({}); the scenario's [solvers].reference tolerances or \
+             its time grid are outside what it can integrate",
+            msg.trim_start_matches("Invalid input: ")
+        ),
         other => format!("{other:?}"),
     }
 }

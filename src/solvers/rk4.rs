@@ -85,10 +85,21 @@ pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
     let (ys, steps) = integrate(system, augmented(problem.initial), problem.grid, dt);
     let t = problem.grid.times();
     if let Some(k) = ys.iter().position(|y| y.iter().any(|v| !v.is_finite())) {
+        const NAMES: [&str; 5] = ["theta", "phi", "theta_dot", "phi_dot", "the anchor's work"];
+        let which: Vec<&str> = ys[k]
+            .iter()
+            .zip(NAMES)
+            .filter(|(v, _)| !v.is_finite())
+            .map(|(_, n)| n)
+            .collect();
         return Err(SolveError::Failed {
             solver: id.to_string(),
             t_s: t[k],
-            message: format!("the state is no longer finite (dt = {dt} s)"),
+            message: format!(
+                "{} no longer finite: the integration diverged (dt = {dt} s; a smaller dt may \
+                 hold)",
+                which.join(", ") + if which.len() == 1 { " is" } else { " are" }
+            ),
         });
     }
     let cost = Cost {

@@ -60,18 +60,15 @@ pub struct Plan {
 /// Reads a sweep file and its base scenario.
 pub fn read(path: &Path) -> Result<Record, InputError> {
     let sweep_file = path.display().to_string();
-    let sweep_text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
-        file: sweep_file.clone(),
-        source,
-    })?;
+    let sweep_text = crate::scenario::read_input(path)?;
     let raw = spec::parse(&sweep_text, &sweep_file)?;
     let base_path: PathBuf = path.parent().unwrap_or(Path::new("")).join(&raw.base);
     let base_file = base_path.display().to_string();
-    let base_text = std::fs::read_to_string(&base_path).map_err(|e| InputError::Invalid {
+    let base_text = crate::scenario::read_input(&base_path).map_err(|e| InputError::Invalid {
         file: sweep_file.clone(),
         key: "base".into(),
         value: format!("{:?}", raw.base),
-        rule: format!("cannot read {base_file} (relative to the sweep file): {e}"),
+        rule: format!("cannot be read (relative to the sweep file): {e}"),
     })?;
     Ok(Record {
         solidpend: build(),

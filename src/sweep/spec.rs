@@ -194,6 +194,17 @@ pub(super) fn validate(raw: RawSweep, file: &str, stem: Option<&str>) -> Result<
         (None, Some(s)) => s.to_string(),
         (None, None) => String::new(),
     };
+    if name.len() > crate::scenario::MAX_NAME {
+        return Err(invalid(
+            file,
+            "name",
+            format!("{} characters", name.len()),
+            &format!(
+                "must be at most {} characters (it names the output folder)",
+                crate::scenario::MAX_NAME
+            ),
+        ));
+    }
     if name.is_empty()
         || !name
             .chars()

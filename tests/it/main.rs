@@ -7,6 +7,7 @@ mod browser;
 mod cli;
 mod closed_form;
 mod convergence;
+mod corpus;
 mod docs;
 mod engine;
 mod goldens;

@@ -51,7 +51,17 @@ fn worst_relative(c: &Compared) -> (f64, Quantity) {
 
 /// The verdict's sentences.
 pub fn sentences(a: &Analysis) -> Vec<String> {
-    let mut out = Vec::new();
+    let mut out: Vec<String> = a
+        .failed
+        .iter()
+        .map(|f| {
+            format!(
+                "{} FAILED: it stopped at t = {} s: {}. Its results are not in this report; \
+                 every other solver's are.",
+                f.solver, f.t_s, f.message
+            )
+        })
+        .collect();
     for c in &a.compared {
         let convergence = c
             .convergence

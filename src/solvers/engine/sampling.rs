@@ -182,10 +182,21 @@ pub(super) fn run(
             };
             let i = ((k - 1) / per_sample) as usize;
             if at.angles.iter().chain(&rate).any(|v| !v.is_finite()) {
+                let which: Vec<&str> = at
+                    .angles
+                    .iter()
+                    .chain(&rate)
+                    .zip(["theta", "phi", "theta_dot", "phi_dot"])
+                    .filter(|(v, _)| !v.is_finite())
+                    .map(|(_, n)| n)
+                    .collect();
                 return Err(SolveError::Failed {
                     solver: SolverSpec::Engine(*config).id().to_string(),
                     t_s: t[i],
-                    message: "the engine's state is no longer finite".into(),
+                    message: format!(
+                        "the engine's {} no longer finite: its bodies flew apart",
+                        which.join(", ") + if which.len() == 1 { " is" } else { " are" }
+                    ),
                 });
             }
             record(&at, rate, force);
