@@ -1,8 +1,8 @@
 //! Sweep throughput (criterion): the same 64-point sweep (rk4 and the reference on
 //! `moderate.toml` over 64 values of anchor.a, 20 s each, about 5 ms a point) on 1 and on 2
 //! workers. The speed-up is the ratio of the two reported times; the target on a 2-core
-//! machine is at least 1.8. Points are built once, outside the timing; only running them is
-//! measured.
+//! machine is at least 1.8. Points are validated once, outside the timing; running them
+//! (each built by its worker) is measured.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -23,7 +23,7 @@ fn benches(c: &mut Criterion) {
     )
     .unwrap();
     let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
-    let points: Vec<&sweep::Point> = plan.points.iter().collect();
+    let points: Vec<usize> = (1..=plan.sweep.len()).collect();
     let mut group = c.benchmark_group("sweep 64 points");
     group.sample_size(10);
     for jobs in [1, 2] {
@@ -31,7 +31,7 @@ fn benches(c: &mut Criterion) {
             b.iter(|| {
                 let done = AtomicUsize::new(0);
                 let stop = AtomicBool::new(false);
-                sweep::run(&plan.sweep, &points, jobs, &stop, &|o| {
+                sweep::run(&plan, &points, jobs, &stop, &|o| {
                     done.fetch_add(o.rows.len(), Ordering::Relaxed);
                 });
                 assert_eq!(done.into_inner(), 128);

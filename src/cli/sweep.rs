@@ -181,20 +181,16 @@ pub(super) fn sweep_command(
     timing_head.extend(rows::encode_timing(&timings));
     let timing_journal = Journal::start(&timing_path, &timing_head)?;
 
-    let todo: Vec<&sweep::Point> = plan
-        .points
-        .iter()
-        .filter(|p| shard.contains(p.index) && !done.contains(&p.index))
+    let todo: Vec<usize> = (1..=plan.sweep.len())
+        .filter(|&i| shard.contains(i) && !done.contains(&i))
         .collect();
-    let shard_points = plan
-        .points
-        .iter()
-        .filter(|p| shard.contains(p.index))
+    let shard_points = (1..=plan.sweep.len())
+        .filter(|&i| shard.contains(i))
         .count();
     let progress = Progress::points(todo.len() as u64);
     let stop = AtomicBool::new(false);
     let failure: Mutex<Option<OutputError>> = Mutex::new(None);
-    sweep::run(&plan.sweep, &todo, jobs, &stop, &|outcome| {
+    sweep::run(&plan, &todo, jobs, &stop, &|outcome| {
         let written = journal
             .append(&rows::encode(&plan.sweep, &outcome.rows))
             .and_then(|()| timing_journal.append(&rows::encode_timing(&outcome.timings)));

@@ -49,12 +49,22 @@ pub fn build() -> String {
     )
 }
 
-/// A sweep with every point built and validated.
+/// A sweep with every point built and validated once. Points are not kept: a worker rebuilds
+/// the one it runs (microseconds), so memory does not grow with the number of points.
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub sweep: Sweep,
     pub record: Record,
-    pub points: Vec<Point>,
+    base: Base,
+}
+
+impl Plan {
+    /// Point `index` (1-based), built again; `plan` validated it, so this cannot fail.
+    pub fn point(&self, index: usize) -> Point {
+        self.base
+            .point(&self.sweep, &self.record.sweep_file, index)
+            .expect("plan() built and validated every point")
+    }
 }
 
 /// Reads a sweep file and its base scenario.
@@ -91,13 +101,13 @@ pub fn plan(record: Record) -> Result<Plan, InputError> {
         stem.as_deref(),
     )?;
     let base = Base::new(&sweep, file, &record.base_text, &record.base_file)?;
-    let points = (1..=sweep.len())
-        .map(|i| base.point(&sweep, file, i))
-        .collect::<Result<Vec<_>, _>>()?;
+    for i in 1..=sweep.len() {
+        base.point(&sweep, file, i)?;
+    }
     Ok(Plan {
         sweep,
         record,
-        points,
+        base,
     })
 }
 
@@ -324,12 +334,13 @@ fn message_of(message: &str, point: &Point) -> String {
         .unwrap_or_else(|| message.to_string())
 }
 
-/// Runs `points` on a pool of `jobs` workers, calling `done` (from the workers, in the order
-/// points finish) with each outcome. Returns early, leaving the remaining points, once `stop`
-/// is set (a failed journal write, for instance).
+/// Runs the points `indices` (1-based) on a pool of `jobs` workers, each building its point
+/// when it takes it, calling `done` (from the workers, in the order points finish) with each
+/// outcome. Returns early, leaving the remaining points, once `stop` is set (a failed journal
+/// write, for instance).
 pub fn run(
-    sweep: &Sweep,
-    points: &[&Point],
+    plan: &Plan,
+    indices: &[usize],
     jobs: usize,
     stop: &AtomicBool,
     done: &(dyn Fn(Outcome) + Sync),
@@ -339,9 +350,9 @@ pub fn run(
         .build()
         .expect("a thread pool of a valid size builds");
     pool.install(|| {
-        points.par_iter().with_max_len(1).for_each(|p| {
+        indices.par_iter().with_max_len(1).for_each(|&i| {
             if !stop.load(Ordering::Relaxed) {
-                done(evaluate(sweep, p));
+                done(evaluate(&plan.sweep, &plan.point(i)));
             }
         })
     });

@@ -418,8 +418,8 @@ values = [0.75, 0.98]
 "#;
     let file = sweep_file(dir.path(), "groups", "paper-h200", body);
     let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
-    assert_eq!(plan.points.len(), 8);
-    for p in &plan.points {
+    assert_eq!(plan.sweep.len(), 8);
+    for p in (1..=8).map(|i| plan.point(i)) {
         let [eps, delta, mu] = [p.coords[0], p.coords[1], p.coords[2]];
         // paper-h200: l = 1, m = 10, sigma = b/h = 0.4/200, g and omega unchanged.
         let h = eps * 1.0;
