@@ -260,11 +260,14 @@ fn select(
 }
 
 /// Runs every selected solver and analyses the results; `on_solver` is called with each id
-/// before it starts.
+/// before it starts. After the reference, the solvers and then their convergence studies run
+/// in parallel on the current rayon pool (the caller sets its size; `--jobs`): each is a
+/// pure function of the scenario, so the results are the same bytes as a sequential run.
 pub fn execute(
     prepared: Prepared,
-    on_solver: &mut dyn FnMut(SolverId),
+    on_solver: &(dyn Fn(SolverId) + Sync),
 ) -> Result<Analysis, SolveError> {
+    use rayon::prelude::*;
     let problem = prepared.problem();
     let (reference_spec, others) = prepared
         .specs
@@ -275,11 +278,19 @@ pub fn execute(
     let reference = SolverRun::run(reference_spec, &problem)?;
     let mut failed = Vec::new();
     let mut runs = Vec::with_capacity(others.len());
-    for spec in others {
-        on_solver(spec.id());
-        match SolverRun::run(spec, &problem) {
+    // In registry order, whatever order they finish in.
+    let results: Vec<(SolverId, Result<SolverRun, SolveError>)> = others
+        .par_iter()
+        .with_max_len(1)
+        .map(|spec| {
+            on_solver(spec.id());
+            (spec.id(), SolverRun::run(spec, &problem))
+        })
+        .collect();
+    for (id, result) in results {
+        match result {
             Ok(run) => runs.push(run),
-            Err(e) => failed.push(SolverFailure::of(e, spec.id())),
+            Err(e) => failed.push(SolverFailure::of(e, id)),
         }
     }
     let amplitudes = metrics::amplitudes(&reference.trajectory.states);
@@ -292,12 +303,13 @@ pub fn execute(
         )?),
         None => None,
     };
-    let mut compared: Vec<Compared> = Vec::with_capacity(runs.len());
-    for run in runs {
-        let convergence = match (levels, run.spec.dt_s()) {
+    let studies: Vec<Option<Result<Convergence, SolveError>>> = runs
+        .par_iter()
+        .with_max_len(1)
+        .map(|run| match (levels, run.spec.dt_s()) {
             (Some(levels), Some(_)) => {
                 on_solver(run.id());
-                match convergence::study(
+                Some(convergence::study(
                     &problem,
                     &reference.trajectory.states,
                     &amplitudes,
@@ -305,18 +317,23 @@ pub fn execute(
                     &run.spec,
                     &run.trajectory,
                     levels,
-                ) {
-                    Ok(study) => Some(study),
-                    // The run itself holds; only its refinement failed: keep the run.
-                    Err(e) => {
-                        let mut f = SolverFailure::of(e, run.id());
-                        f.message = format!("its convergence study failed: {}", f.message);
-                        failed.push(f);
-                        None
-                    }
-                }
+                ))
             }
             _ => None,
+        })
+        .collect();
+    let mut compared: Vec<Compared> = Vec::with_capacity(runs.len());
+    for (run, study) in runs.into_iter().zip(studies) {
+        let convergence = match study {
+            Some(Ok(study)) => Some(study),
+            // The run itself holds; only its refinement failed: keep the run.
+            Some(Err(e)) => {
+                let mut f = SolverFailure::of(e, run.id());
+                f.message = format!("its convergence study failed: {}", f.message);
+                failed.push(f);
+                None
+            }
+            None => None,
         };
         compared.push(Compared {
             error: metrics::against(

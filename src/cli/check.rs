@@ -39,7 +39,9 @@ pub(super) fn check_command(
     paths: &[PathBuf],
     format: Format,
     junit: Option<&Path>,
+    jobs: Option<usize>,
 ) -> Result<(), CliError> {
+    let pool = super::pool(jobs)?;
     if let Some(path) = junit {
         check_junit(path, paths)?;
     }
@@ -56,9 +58,8 @@ pub(super) fn check_command(
             progress.suspend(|| eprintln!("warning: {name}: no [check] table; nothing to check"));
             continue;
         }
-        analyses.push(analysis::execute(p, &mut |id| {
-            progress.start(&name, id.as_str())
-        })?);
+        analyses
+            .push(pool.install(|| analysis::execute(p, &|id| progress.start(&name, id.as_str())))?);
     }
     progress.finish();
     let per_scenario: Vec<(&str, &[CheckResult])> = analyses

@@ -45,6 +45,10 @@ enum Command {
         /// 6; 1 turns a scenario's own `[convergence]` off).
         #[arg(long, value_name = "N")]
         convergence: Option<u32>,
+        /// Worker threads for the solvers; default: the machine's cores. The results are the
+        /// same bytes for any N.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -57,6 +61,9 @@ enum Command {
         /// Also write the results as JUnit XML to this file.
         #[arg(long)]
         junit: Option<PathBuf>,
+        /// Worker threads for the solvers; default: the machine's cores.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
     },
     /// Rerun a fixed-step solver at dt, dt/2, ... and report the error and observed order per
     /// level, with convergence and work-precision plots written to DIR/<name>-convergence/.
@@ -160,13 +167,22 @@ pub fn main() -> Result<(), CliError> {
             out,
             solvers,
             convergence,
+            jobs,
             format,
-        } => run::run_command(&scenarios, &out, solvers.as_deref(), convergence, format),
+        } => run::run_command(
+            &scenarios,
+            &out,
+            solvers.as_deref(),
+            convergence,
+            jobs,
+            format,
+        ),
         Command::Check {
             scenarios,
             format,
             junit,
-        } => check::check_command(&scenarios, format, junit.as_deref()),
+            jobs,
+        } => check::check_command(&scenarios, format, junit.as_deref(), jobs),
         Command::Convergence {
             scenario,
             solver,
@@ -192,6 +208,23 @@ pub fn main() -> Result<(), CliError> {
             Ok(())
         }
     }
+}
+
+/// The worker pool of `--jobs N` (default: the machine's cores); N = 0 is refused.
+pub(crate) fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    let n = match jobs {
+        Some(0) => {
+            return Err(CliError::Input(InputError::Argument {
+                message: "--jobs 0: at least one worker is needed".into(),
+            }));
+        }
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .expect("a thread pool of a valid size builds"))
 }
 
 /// Checks, before any work, that `dir` (an output folder given as `flag`) can be written:

@@ -16,8 +16,10 @@ pub(super) fn run_command(
     out: &std::path::Path,
     selection: Option<&[SolverId]>,
     convergence: Option<u32>,
+    jobs: Option<usize>,
     format: Format,
 ) -> Result<(), CliError> {
+    let pool = super::pool(jobs)?;
     // Everything that can be refused is refused before anything runs or is written.
     super::check_writable(out, "--out")?;
     let prepared = load_all(paths)?
@@ -43,7 +45,7 @@ pub(super) fn run_command(
     let mut reports = Vec::new();
     for p in prepared {
         let name = p.scenario.name.clone();
-        let a = analysis::execute(p, &mut |id| progress.start(&name, id.as_str()))?;
+        let a = pool.install(|| analysis::execute(p, &|id| progress.start(&name, id.as_str())))?;
         let dir = output::write_scenario(out, &name, &render::scenario_files(&a, &invocation))?;
         progress.suspend(|| {
             for w in &a.warnings {

@@ -64,7 +64,7 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
 
     // The same scenario through the library gives the same numbers bit for bit.
     let prepared = analysis::prepare(shipped("plate-shape"), None).unwrap();
-    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
     let rk4 = &outcome.compared[0].run.trajectory;
     for (row, x) in rows.iter().zip(&rk4.states) {
         assert_eq!(&row[1..5], x.as_slice());
@@ -411,4 +411,37 @@ fn convergence_json_gives_levels_the_extrapolation_and_the_finding() {
     // Measured on moderate.toml: orders 1.07 and 1.03 against the reference.
     assert!((levels[2]["order"].as_f64().unwrap() - 1.0).abs() < 0.15);
     assert!(v["extrapolated"]["error"].as_f64().unwrap() < levels[2]["error"].as_f64().unwrap());
+}
+
+/// Solvers run in parallel: one worker and two give the same bytes in every file but
+/// run.json (wall times), on a scenario with the engine and a convergence study.
+#[test]
+fn slow_one_worker_and_two_write_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = shipped_path("fast-mode");
+    for jobs in ["1", "2"] {
+        solidpend()
+            .args(["run", scenario.to_str().unwrap(), "--jobs", jobs, "--out"])
+            .arg(dir.path().join(jobs))
+            .assert()
+            .success();
+    }
+    let mut compared = 0;
+    for entry in std::fs::read_dir(dir.path().join("1/fast-mode")).unwrap() {
+        let name = entry.unwrap().file_name();
+        if name == "run.json" {
+            continue;
+        }
+        let one = std::fs::read(dir.path().join("1/fast-mode").join(&name)).unwrap();
+        let two = std::fs::read(dir.path().join("2/fast-mode").join(&name)).unwrap();
+        assert!(one == two, "{name:?} differs between --jobs 1 and 2");
+        compared += 1;
+    }
+    assert!(compared >= 10, "only {compared} files");
+}
+
+fn shipped_path(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(format!("{name}.toml"))
 }

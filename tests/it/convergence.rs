@@ -76,7 +76,7 @@ fn rk4_conserves_energy_with_a_fixed_anchor() {
             dt_s: 1e-3
         }
     );
-    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
     let rk4 = &outcome.compared[0].run.trajectory;
     assert_eq!(rk4.t.last().copied(), Some(60.0));
     let e0 = diagnostics::energy(&p, 0.0, &rk4.states[0]);
@@ -97,7 +97,7 @@ fn studied(name: &str, levels: u32) -> analysis::Analysis {
     let sc = shipped(name)
         .with_convergence(Some(levels), "test")
         .unwrap();
-    analysis::execute(analysis::prepare(sc, None).unwrap(), &mut |_| {}).unwrap()
+    analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}).unwrap()
 }
 
 fn finding(a: &analysis::Analysis, id: SolverId) -> &Convergence {

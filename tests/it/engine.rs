@@ -247,7 +247,7 @@ fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
     // exact model's tension goes negative; rapier's rope (1 substep, see the scenario) must
     // slacken at the same time, while distance and rope agree as long as the string is taut.
     let prepared = analysis::prepare(shipped("slack-string"), None).unwrap();
-    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
     let by_id = |id| &outcome.find(id).unwrap().run.trajectory;
     let (distance, rope) = (by_id(SolverId::RapierDistance), by_id(SolverId::RapierRope));
     let t_model = outcome
@@ -351,7 +351,7 @@ fn the_engine_reads_back_its_initial_state() {
 /// convergence study (these tests look at single runs; `convergence.rs` tests the studies).
 fn analysed(name: &str) -> analysis::Analysis {
     let sc = shipped(name).with_convergence(None, "test").unwrap();
-    analysis::execute(analysis::prepare(sc, None).unwrap(), &mut |_| {}).unwrap()
+    analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}).unwrap()
 }
 
 fn engine_ids() -> impl Iterator<Item = SolverId> {
@@ -491,7 +491,7 @@ fn a_rope_with_substeps_near_zero_tension_is_warned_about() {
             c.substeps = 4;
         }
     }
-    let four = analysis::execute(analysis::prepare(sc, None).unwrap(), &mut |_| {}).unwrap();
+    let four = analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}).unwrap();
     assert!(
         codes(&four).contains(&"rope-substeps"),
         "{:?}",

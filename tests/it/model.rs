@@ -75,7 +75,7 @@ fn energy_minus_work_stays_constant_with_a_moving_anchor() {
     // The reference integrates W' = -T u . v_O1 beside the state; E(t) - E(0) - W(t) is zero only
     // if the tension, power and energy formulas are consistent with the equations of motion.
     let prepared = analysis::prepare(shipped("moderate"), Some(&[])).unwrap();
-    let outcome = analysis::execute(prepared, &mut |_| {}).unwrap();
+    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
     let reference = &outcome.reference.trajectory;
     let residual = reference.diagnostics.energy_residual.as_ref().unwrap();
     let p = moderate();
