@@ -147,12 +147,22 @@ pub fn study(
         SolverSpec::Engine(c) => Some(c.substeps),
         _ => None,
     };
+    // The finer levels are independent runs: on the current rayon pool, finest (dearest)
+    // first, collected back in level order.
+    use rayon::prelude::*;
+    let finer: Vec<(f64, Trajectory)> = (1..levels)
+        .rev()
+        .collect::<Vec<u32>>()
+        .par_iter()
+        .with_max_len(1)
+        .map(|&k| {
+            let dt = dt0 / 2f64.powi(k as i32);
+            let finer = spec.with_dt(dt).expect("fixed-step");
+            solvers::run(&finer, problem).map(|t| (dt, t))
+        })
+        .collect::<Result<Vec<_>, SolveError>>()?;
     let mut runs: Vec<(f64, Trajectory)> = vec![(dt0, base.clone())];
-    for k in 1..levels {
-        let dt = dt0 / 2f64.powi(k as i32);
-        let finer = spec.with_dt(dt).expect("fixed-step");
-        runs.push((dt, solvers::run(&finer, problem)?));
-    }
+    runs.extend(finer.into_iter().rev());
     let angle_error =
         |states: &[State]| metrics::against(reference, states, amplitudes).angle_error();
     let mut out: Vec<Level> = Vec::with_capacity(runs.len());

@@ -278,50 +278,76 @@ pub fn execute(
     let reference = SolverRun::run(reference_spec, &problem)?;
     let mut failed = Vec::new();
     let mut runs = Vec::with_capacity(others.len());
-    // In registry order, whatever order they finish in.
-    let results: Vec<(SolverId, Result<SolverRun, SolveError>)> = others
-        .par_iter()
-        .with_max_len(1)
-        .map(|spec| {
-            on_solver(spec.id());
-            (spec.id(), SolverRun::run(spec, &problem))
-        })
-        .collect();
+    let amplitudes = metrics::amplitudes(&reference.trajectory.states);
+    let levels = prepared.scenario.convergence_levels;
+    // The yardstick (the reference against itself at tighter tolerances) needs only the
+    // reference: it runs beside the other solvers.
+    let (yardstick, results) = rayon::join(
+        || match levels {
+            Some(_) => convergence::yardstick(
+                &problem,
+                &reference.spec,
+                &reference.trajectory.states,
+            )
+            .map(Some),
+            None => Ok(None),
+        },
+        || {
+            // In registry order, whatever order they finish in.
+            others
+                .par_iter()
+                .with_max_len(1)
+                .map(|spec| {
+                    on_solver(spec.id());
+                    (spec.id(), SolverRun::run(spec, &problem))
+                })
+                .collect::<Vec<(SolverId, Result<SolverRun, SolveError>)>>()
+        },
+    );
+    let yardstick = yardstick?;
     for (id, result) in results {
         match result {
             Ok(run) => runs.push(run),
             Err(e) => failed.push(SolverFailure::of(e, id)),
         }
     }
-    let amplitudes = metrics::amplitudes(&reference.trajectory.states);
-    let levels = prepared.scenario.convergence_levels;
-    let yardstick = match levels {
-        Some(_) => Some(convergence::yardstick(
-            &problem,
-            &reference.spec,
-            &reference.trajectory.states,
-        )?),
-        None => None,
-    };
-    let studies: Vec<Option<Result<Convergence, SolveError>>> = runs
+    // The studies, dearest first (a study costs about 6x its base run at 3 levels), so that
+    // the longest does not start last; each result goes back to its solver. Scheduling
+    // order does not change any result.
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    order.sort_by(|&a, &b| {
+        runs[b]
+            .trajectory
+            .cost
+            .wall_s
+            .total_cmp(&runs[a].trajectory.cost.wall_s)
+    });
+    let mut studied: Vec<(usize, Option<Result<Convergence, SolveError>>)> = order
         .par_iter()
         .with_max_len(1)
-        .map(|run| match (levels, run.spec.dt_s()) {
-            (Some(levels), Some(_)) => {
-                on_solver(run.id());
-                Some(convergence::study(
-                    &problem,
-                    &reference.trajectory.states,
-                    &amplitudes,
-                    yardstick.unwrap_or(0.0),
-                    &run.spec,
-                    &run.trajectory,
-                    levels,
-                ))
-            }
-            _ => None,
+        .map(|&i| {
+            let run = &runs[i];
+            let study = match (levels, run.spec.dt_s()) {
+                (Some(levels), Some(_)) => {
+                    on_solver(run.id());
+                    Some(convergence::study(
+                        &problem,
+                        &reference.trajectory.states,
+                        &amplitudes,
+                        yardstick.unwrap_or(0.0),
+                        &run.spec,
+                        &run.trajectory,
+                        levels,
+                    ))
+                }
+                _ => None,
+            };
+            (i, study)
         })
         .collect();
+    studied.sort_by_key(|(i, _)| *i);
+    let studies: Vec<Option<Result<Convergence, SolveError>>> =
+        studied.into_iter().map(|(_, s)| s).collect();
     let mut compared: Vec<Compared> = Vec::with_capacity(runs.len());
     for (run, study) in runs.into_iter().zip(studies) {
         let convergence = match study {
