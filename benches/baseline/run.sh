@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The baselines beside the project, in one run on this machine, and the ratios issue 12
+# asks for: solidpend's RK4 against a plain C loop of the same equations (rk4.c), the
+# right-hand sides per RK4 step, the engine wrapper against a bare rapier scene of the same
+# bodies (in examples/baseline.rs), and the reference against scipy's solve_ivp DOP853
+# (scipy_reference.py, installed into a virtual environment here) at rtol 1e-12 and 1e-6,
+# with each side's error against solidpend's reference at rtol 1e-14.
+#
+#   benches/baseline/run.sh            # prints the table; needs gcc, python3 and PyPI
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+work=${BASELINE_DIR:-target/baseline}
+mkdir -p "$work"
+
+gcc -O2 -o "$work/rk4c" benches/baseline/rk4.c -lm
+if [[ ! -x "$work/venv/bin/python" ]]; then
+  python3 -m venv "$work/venv"
+  "$work/venv/bin/pip" install -q numpy==2.2.6 scipy==1.15.3
+fi
+cargo build --locked --release --example baseline -q
+target/release/examples/baseline "$work" >"$work/solidpend.json"
+
+read -r g l h m J a b w < <("$work/venv/bin/python" -c "
+import json; p = json.load(open('$work/solidpend.json'))['params']
+print(*(repr(p[k]) for k in ('g', 'l', 'h', 'm', 'J', 'a', 'b', 'w')))")
+"$work/rk4c" "$g" "$l" "$h" "$m" "$J" "$a" "$b" "$w" 0.01 -0.02 0.003 -0.001 90000 1e-3 5 >"$work/c.json"
+"$work/venv/bin/python" benches/baseline/scipy_reference.py "$work/solidpend.json" "$work/tight.csv" >"$work/scipy.json"
+
+"$work/venv/bin/python" - "$work" <<'PY'
+import json, sys
+d = sys.argv[1]
+us, c, sp = (json.load(open(f"{d}/{n}.json")) for n in ("solidpend", "c", "scipy"))
+agree = max(abs(x - y) for x, y in zip(us["rk4"]["y_end"], c["y_end"]))
+print(f"{'measure':58s} {'value':>10s}  target")
+print(f"{'RK4 time per step, solidpend / C loop':58s} {us['rk4']['ns_per_step'] / c['ns_per_step']:10.2f}  <= 1 "
+      f"({us['rk4']['ns_per_step']:.1f} ns vs {c['ns_per_step']:.1f} ns; final states agree to {agree:.1e})")
+print(f"{'right-hand sides per RK4 step':58s} {us['rk4']['rhs_per_step']:10.2f}  4 (the limit)")
+e = us["engine"]
+print(f"{'engine step, solidpend / bare rapier':58s} {e['wrapped_us_per_step'] / e['bare_us_per_step']:10.2f}  ~1 "
+      f"({e['wrapped_us_per_step']:.2f} us vs {e['bare_us_per_step']:.2f} us, rope, 4 substeps)")
+for ours, theirs, target in zip(us["reference"], sp, (80, 30)):
+    ratio = theirs["wall_s"] / ours["wall_s"]
+    verdict = "met" if ratio >= target else f"missed by {target / ratio:.1f}x"
+    print(f"{'scipy DOP853 / solidpend reference time, rtol %g' % ours['rtol']:58s} {ratio:10.1f}  >= {target} ({verdict}); "
+          f"evals {theirs['rhs_evals']} vs {ours['rhs_evals']}, errors {theirs['max_angle_error']:.1e} vs {ours['max_angle_error']:.1e} rad")
+PY
