@@ -284,12 +284,10 @@ pub fn execute(
     // reference: it runs beside the other solvers.
     let (yardstick, results) = rayon::join(
         || match levels {
-            Some(_) => convergence::yardstick(
-                &problem,
-                &reference.spec,
-                &reference.trajectory.states,
-            )
-            .map(Some),
+            Some(_) => {
+                convergence::yardstick(&problem, &reference.spec, &reference.trajectory.states)
+                    .map(Some)
+            }
             None => Ok(None),
         },
         || {

@@ -5,8 +5,7 @@
 //! The crate is trusted as the yardstick only because a test shows it reaching 1e-10 on a
 //! time-dependent problem with a closed-form solution (a forced harmonic oscillator).
 
-use std::cell::Cell;
-
+use differential_equations::ode::OrdinaryNumericalMethod;
 use differential_equations::prelude::*;
 
 use super::system::OdeSystem;
@@ -35,42 +34,16 @@ impl<const N: usize, S: OdeSystem<N>> ODE<f64, [f64; N]> for Adapter<'_, S> {
     }
 }
 
-/// Keeps only the latest state of an interval and the widest step taken, so that a long
-/// interval costs no memory per step.
-struct EndPoint<'a, const N: usize> {
-    last: &'a Cell<[f64; N]>,
-    widest_step: &'a Cell<f64>,
-}
-
-impl<const N: usize> Solout<f64, [f64; N]> for EndPoint<'_, N> {
-    fn solout<I>(
-        &mut self,
-        t_curr: f64,
-        t_prev: f64,
-        y_curr: &[f64; N],
-        _y_prev: &[f64; N],
-        _interpolator: &mut I,
-        _solution: &mut Solution<f64, [f64; N]>,
-    ) -> ControlFlag<f64, [f64; N]>
-    where
-        I: Interpolation<f64, [f64; N]> + ?Sized,
-    {
-        self.widest_step
-            .set(self.widest_step.get().max(t_curr - t_prev));
-        self.last.set(*y_curr);
-        ControlFlag::Continue
-    }
-}
-
 /// Integrates `system` from `y0` at `t0` to each of `t_eval` (increasing, all > t0 or equal to
 /// it) in turn and returns the states at exactly those times. An interval that needs more than
 /// `max_steps_per_interval` steps fails: the solution is running away, not the budget short.
 ///
-/// Each interval is integrated to its end point, so every output is a step end, never an
-/// interpolated value: the dense output of `differential-equations` 0.7.0's DOP853 is defective
-/// (its 7th-order `conpar` terms are nested with s and 1 - s swapped; a test measures 8e-9 at
-/// rtol 1e-12 where the steps themselves are good to 1e-12). The step size carries over from
-/// one interval to the next, so the restarts cost little.
+/// One integration runs across all the sample times: before a step would pass the next
+/// sample, its size is cut to land on it, and the controller carries on from there (no
+/// restart, no new initial-step estimate per sample). So every output is a step end, never an
+/// interpolated value: the dense output of `differential-equations` 0.7.0's DOP853 is
+/// defective (its 7th-order `conpar` terms are nested with s and 1 - s swapped; a test
+/// measures 8e-9 at rtol 1e-12 where the steps themselves are good to 1e-12).
 pub fn solve<S: OdeSystem<N>, const N: usize>(
     system: &S,
     t0: f64,
@@ -81,42 +54,53 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
 ) -> Result<Dense<N>, Failure> {
     let adapter = Adapter(system);
     let mut states = Vec::with_capacity(t_eval.len());
-    let (mut t, mut y) = (t0, y0);
-    let (mut steps, mut rhs_evals) = (0u64, 0u64);
-    let mut h: Option<f64> = None;
+    let t_end = t_eval.last().copied().unwrap_or(t0).max(t0);
+    if t_end <= t0 {
+        states.extend(t_eval.iter().map(|_| y0));
+        return Ok(Dense {
+            states,
+            steps: 0,
+            rhs_evals: 0,
+        });
+    }
+    let mut method = ExplicitRungeKutta::dop853()
+        .rtol(tol.rtol)
+        .atol(tol.atol)
+        .max_steps(usize::MAX);
+    let fail = |e: Error<f64, [f64; N]>, t: f64| Failure {
+        t_s: failure_time(&e).unwrap_or(t),
+        message: describe(&e, max_steps_per_interval),
+    };
+    let mut rhs_evals = method
+        .init(&adapter, t0, t_end, &y0)
+        .map_err(|e| fail(e, t0))?
+        .function as u64;
+    let mut steps = 0u64;
     for &t_next in t_eval {
-        if t_next > t {
-            let mut method = ExplicitRungeKutta::dop853()
-                .rtol(tol.rtol)
-                .atol(tol.atol)
-                .max_steps(max_steps_per_interval);
-            // The last interval's widest step, when it took one (the crate refuses h0 = 0).
-            if let Some(h) = h.filter(|h| *h > 0.0 && h.is_finite()) {
-                method = method.h0(h.min(t_next - t));
+        // A sample within rounding of the current time is reached (the landing step's end is
+        // t + (t_next - t), which may differ from t_next in its last bit).
+        let close = 4.0 * f64::EPSILON * t_next.abs().max(1.0);
+        let mut in_interval = 0usize;
+        while t_next - method.t() > close {
+            if in_interval >= max_steps_per_interval {
+                return Err(fail(
+                    Error::MaxSteps {
+                        t: method.t(),
+                        y: *method.y(),
+                    },
+                    method.t(),
+                ));
             }
-            let widest_step = Cell::new(0.0);
-            let last = Cell::new(y);
-            let end = EndPoint {
-                last: &last,
-                widest_step: &widest_step,
-            };
-            let solution: Solution<f64, [f64; N]> = IVP::ode(&adapter, t, t_next, y)
-                .method(method)
-                .solout(end)
-                .solve()
-                .map_err(|e| Failure {
-                    t_s: failure_time(&e).unwrap_or(t),
-                    message: describe(&e, max_steps_per_interval),
-                })?;
-            steps += solution.steps.total() as u64;
-            rhs_evals += solution.evals.function as u64;
-            // The widest step of the interval is the controller's current choice (the last
-            // one is usually cut short to land on t_next).
-            h = Some(widest_step.get());
-            y = last.get();
-            t = t_next;
+            let remaining = t_next - method.t();
+            if method.h() >= remaining {
+                method.set_h(remaining);
+            }
+            let evals = method.step(&adapter).map_err(|e| fail(e, method.t()))?;
+            rhs_evals += evals.function as u64;
+            steps += 1;
+            in_interval += 1;
         }
-        states.push(y);
+        states.push(*method.y());
     }
     Ok(Dense {
         states,

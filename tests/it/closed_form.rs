@@ -82,8 +82,16 @@ fn dop853_reaches_1e_10_on_the_forced_oscillator() {
         100_000,
     )
     .unwrap();
-    let e = SYSTEM.exact(40.0, 0.3, -0.2);
-    assert!((loose.states[400][0] - e[0]).abs() > worst);
+    let loose_worst = t_eval
+        .iter()
+        .zip(&loose.states)
+        .map(|(&t, y)| {
+            let e = SYSTEM.exact(t, 0.3, -0.2);
+            (y[0] - e[0]).abs().max((y[1] - e[1]).abs())
+        })
+        .fold(0.0, f64::max);
+    eprintln!("DOP853 at rtol 1e-5: max error {loose_worst:.3e}");
+    assert!(loose_worst > worst, "{loose_worst:e} <= {worst:e}");
 }
 
 #[test]
@@ -149,4 +157,32 @@ fn differential_equations_0_7_dense_output_is_degraded() {
         dense_err > 1e3 * step_err,
         "the dense output now matches the steps: drop the workaround"
     );
+}
+
+/// The reference is one integration across the sample grid, not a restart per sample: on
+/// paper-h200 (1801 samples) at rtol 1e-6 it takes 27,018 right-hand sides (measured), where
+/// restarting cost 55,802 at every rtol; the bound leaves 10% for a platform's rounding of
+/// step sizes. At rtol 1e-12 it stays as accurate against rtol 1e-14 as before (measured
+/// 2.4e-15 rad; the restarting version 1.2e-15), far inside the 1e-12 the reports rely on.
+#[test]
+fn the_reference_integrates_across_samples_without_restarting() {
+    use solidpend::spec::SolverSpec;
+    let sc = solidpend::scenario::Scenario::embedded_default();
+    let prepared = solidpend::analysis::prepare(sc, Some(&[])).unwrap();
+    let problem = prepared.problem();
+    let run = |rtol: f64, atol: f64| {
+        solidpend::solvers::run(&SolverSpec::Reference(Tolerances { rtol, atol }), &problem)
+            .unwrap()
+    };
+    let loose = run(1e-6, 1e-8);
+    let evals = loose.cost.rhs_evals.unwrap();
+    assert!(evals < 30_000, "{evals} right-hand sides at rtol 1e-6");
+    let (fine, tight) = (run(1e-12, 1e-14), run(1e-14, 1e-16));
+    let worst = fine
+        .states
+        .iter()
+        .zip(&tight.states)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-13, "{worst:e} rad");
 }
