@@ -3,10 +3,12 @@
 
 use std::fmt::Write as _;
 
-use super::*;
+use super::{
+    Cells, MARGIN_T, colour_range, metric_label, scale, svg_start, text, threshold_label, ticks,
+};
 use crate::render::style;
-use crate::sweep::Status;
-use crate::sweep::summary::Summary;
+use crate::sweep::summary::{self, Summary, THRESHOLDS};
+use crate::sweep::{Row, Status, Sweep};
 
 /// One axis: every solver's error against the axis.
 pub fn curves(sweep: &Sweep, rows: &[Row], summary: &Summary) -> String {

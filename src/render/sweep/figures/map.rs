@@ -4,8 +4,14 @@
 
 use std::fmt::Write as _;
 
-use super::*;
-use crate::sweep::Status;
+use super::{
+    BAR_W, Cells, GAP, LEGEND_H, MARGIN_B, MARGIN_L, MARGIN_T, PANEL_H, PANEL_W, metric_label,
+    svg_start, text, threshold_label, tick_label, ticks, viridis,
+};
+use crate::render::xml;
+use crate::spec::{Metric, SolverId};
+use crate::sweep::summary::{self, THRESHOLDS};
+use crate::sweep::{Row, Status, Sweep};
 
 /// The heatmaps of `solver`, one panel per value of the third axis (if any).
 pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> String {

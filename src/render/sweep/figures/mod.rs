@@ -7,9 +7,11 @@
 //!   as an error value;
 //! - two or three axes: `map-<solver>.svg` per solver, a heatmap of log10 of the error over the
 //!   first two axes (one panel per value of the third), on one colour scale shared by every
-//!   map of the sweep, with contours at [`THRESHOLDS`] drawn by marching squares between cell
-//!   centres, the eq. (25) domain outlined along cell edges, and refused and failed cells
-//!   hatched.
+//!   map of the sweep, with contours at
+//!   [`THRESHOLDS`](crate::sweep::summary::THRESHOLDS) drawn by marching squares between
+//!   cell centres, the eq. (25) domain outlined along cell edges, and refused and failed
+//!   cells hatched. The heatmaps are in [`map`], the curves in [`curves`]; the colour scale,
+//!   cell edges, ticks and SVG helpers they share are here.
 
 mod curves;
 mod map;
@@ -18,7 +20,7 @@ use std::fmt::Write as _;
 
 use crate::render::xml;
 use crate::spec::{Metric, SolverId};
-use crate::sweep::summary::{self, THRESHOLDS};
+use crate::sweep::summary;
 use crate::sweep::{Axis, Row, Sweep};
 
 pub use curves::curves;
