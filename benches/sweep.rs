@@ -27,12 +27,18 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep 64 points");
     group.sample_size(10);
     for jobs in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs)
+            .build()
+            .unwrap();
         group.bench_function(format!("{jobs} worker(s)"), |b| {
             b.iter(|| {
                 let done = AtomicUsize::new(0);
                 let stop = AtomicBool::new(false);
-                sweep::run(&plan, &points, jobs, &stop, &|o| {
-                    done.fetch_add(o.rows.len(), Ordering::Relaxed);
+                pool.install(|| {
+                    sweep::run(&plan, &points, &stop, &|o| {
+                        done.fetch_add(o.rows.len(), Ordering::Relaxed);
+                    })
                 });
                 assert_eq!(done.into_inner(), 128);
             })

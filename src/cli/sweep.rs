@@ -150,11 +150,7 @@ pub(super) fn sweep_command(
     format: Format,
 ) -> Result<(), CliError> {
     let shard = shard(shard_arg)?;
-    let jobs = match jobs {
-        Some(0) => return Err(argument("--jobs 0: at least one worker is needed".into())),
-        Some(j) => j,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let pool = super::pool(jobs)?;
     super::check_writable(out, "--out")?;
     let plan = sweep::plan(sweep::read(path)?)?;
     let folder = out.join(&plan.sweep.name);
@@ -190,18 +186,20 @@ pub(super) fn sweep_command(
     let progress = Progress::points(todo.len() as u64);
     let stop = AtomicBool::new(false);
     let failure: Mutex<Option<OutputError>> = Mutex::new(None);
-    sweep::run(&plan, &todo, jobs, &stop, &|outcome| {
-        let written = journal
-            .append(&rows::encode(&plan.sweep, &outcome.rows))
-            .and_then(|()| timing_journal.append(&rows::encode_timing(&outcome.timings)));
-        if let Err(e) = written {
-            stop.store(true, Ordering::Relaxed);
-            failure
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .get_or_insert(e);
-        }
-        progress.inc();
+    pool.install(|| {
+        sweep::run(&plan, &todo, &stop, &|outcome| {
+            let written = journal
+                .append(&rows::encode(&plan.sweep, &outcome.rows))
+                .and_then(|()| timing_journal.append(&rows::encode_timing(&outcome.timings)));
+            if let Err(e) = written {
+                stop.store(true, Ordering::Relaxed);
+                failure
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(e);
+            }
+            progress.inc();
+        })
     });
     progress.finish();
     if let Some(e) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {

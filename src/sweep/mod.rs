@@ -115,16 +115,11 @@ pub fn plan(record: Record) -> Result<Plan, InputError> {
 /// as a user would look for it.
 pub fn difference(started: &Plan, now: &Plan) -> Option<String> {
     let (a, b) = (&started.sweep, &now.sweep);
-    let show = |v: &dyn erased::Show| v.show();
     if a.name != b.name {
         return Some(format!("name: was {:?}, now {:?}", a.name, b.name));
     }
     if a.solvers != b.solvers {
-        return Some(format!(
-            "solvers: was {}, now {}",
-            show(&a.solvers),
-            show(&b.solvers)
-        ));
+        return Some(format!("solvers: was {:?}, now {:?}", a.solvers, b.solvers));
     }
     if a.metric != b.metric {
         return Some(format!("metric: was {}, now {}", a.metric, b.metric));
@@ -139,11 +134,8 @@ pub fn difference(started: &Plan, now: &Plan) -> Option<String> {
     for (i, (x, y)) in a.axes.iter().zip(&b.axes).enumerate() {
         if x != y {
             return Some(format!(
-                "axis[{i}]: was `{}` = {}, now `{}` = {}",
-                x.name,
-                show(&x.coords),
-                y.name,
-                show(&y.coords)
+                "axis[{i}]: was `{}` = {:?}, now `{}` = {:?}",
+                x.name, x.coords, y.name, y.coords
             ));
         }
     }
@@ -163,18 +155,6 @@ pub fn difference(started: &Plan, now: &Plan) -> Option<String> {
         ));
     }
     None
-}
-
-mod erased {
-    /// Debug-printing for the difference messages.
-    pub trait Show {
-        fn show(&self) -> String;
-    }
-    impl<T: std::fmt::Debug> Show for T {
-        fn show(&self) -> String {
-            format!("{self:?}")
-        }
-    }
 }
 
 /// Which points a run covers: all, or shard `k` of `n` (1-based: points k, k+n, k+2n, ...).
@@ -334,27 +314,15 @@ fn message_of(message: &str, point: &Point) -> String {
         .unwrap_or_else(|| message.to_string())
 }
 
-/// Runs the points `indices` (1-based) on a pool of `jobs` workers, each building its point
-/// when it takes it, calling `done` (from the workers, in the order points finish) with each
+/// Runs the points `indices` (1-based) on the current rayon pool (the caller sets its size,
+/// `--jobs`), each worker building its point when it takes it, calling `done` (from the workers, in the order points finish) with each
 /// outcome. Returns early, leaving the remaining points, once `stop` is set (a failed journal
 /// write, for instance).
-pub fn run(
-    plan: &Plan,
-    indices: &[usize],
-    jobs: usize,
-    stop: &AtomicBool,
-    done: &(dyn Fn(Outcome) + Sync),
-) {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .expect("a thread pool of a valid size builds");
-    pool.install(|| {
-        indices.par_iter().with_max_len(1).for_each(|&i| {
-            if !stop.load(Ordering::Relaxed) {
-                done(evaluate(&plan.sweep, &plan.point(i)));
-            }
-        })
+pub fn run(plan: &Plan, indices: &[usize], stop: &AtomicBool, done: &(dyn Fn(Outcome) + Sync)) {
+    indices.par_iter().with_max_len(1).for_each(|&i| {
+        if !stop.load(Ordering::Relaxed) {
+            done(evaluate(&plan.sweep, &plan.point(i)));
+        }
     });
 }
 

@@ -407,12 +407,12 @@ fn axis(file: &str, i: usize, raw: RawAxis) -> Result<Axis, InputError> {
                 ));
             }
         }
+        // Drawn on decades when positive and spanning at least a factor of 10.
         let coords: Vec<f64> = values.iter().map(number).collect();
         let (lo, hi) = coords
             .iter()
             .fold((f64::INFINITY, 0.0_f64), |(l, h), &v| (l.min(v), h.max(v)));
-        let log = coords.iter().all(|&v| v > 0.0) && hi >= 10.0 * lo;
-        (values, log)
+        (values, coords.iter().all(|&v| v > 0.0) && hi >= 10.0 * lo)
     } else if let Some(r) = raw.lin {
         (range(file, &at("lin"), &r, false)?, false)
     } else {

@@ -56,14 +56,18 @@ fn dop853_reaches_1e_10_on_the_forced_oscillator() {
         atol: 1e-14,
     };
     let out = dop853::solve(&SYSTEM, 0.0, [0.3, -0.2], &t_eval, tol, 100_000).unwrap();
-    let worst = t_eval
-        .iter()
-        .zip(&out.states)
-        .map(|(&t, y)| {
-            let e = SYSTEM.exact(t, 0.3, -0.2);
-            (y[0] - e[0]).abs().max((y[1] - e[1]).abs())
-        })
-        .fold(0.0, f64::max);
+    // The largest deviation from the closed form over the samples.
+    let worst_of = |states: &[[f64; 2]]| {
+        t_eval
+            .iter()
+            .zip(states)
+            .map(|(&t, y)| {
+                let e = SYSTEM.exact(t, 0.3, -0.2);
+                (y[0] - e[0]).abs().max((y[1] - e[1]).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    let worst = worst_of(&out.states);
     eprintln!("DOP853 max error over 40 s (at 401 samples): {worst:.3e}");
     assert!(
         worst < REFERENCE_TOL,
@@ -82,14 +86,7 @@ fn dop853_reaches_1e_10_on_the_forced_oscillator() {
         100_000,
     )
     .unwrap();
-    let loose_worst = t_eval
-        .iter()
-        .zip(&loose.states)
-        .map(|(&t, y)| {
-            let e = SYSTEM.exact(t, 0.3, -0.2);
-            (y[0] - e[0]).abs().max((y[1] - e[1]).abs())
-        })
-        .fold(0.0, f64::max);
+    let loose_worst = worst_of(&loose.states);
     eprintln!("DOP853 at rtol 1e-5: max error {loose_worst:.3e}");
     assert!(loose_worst > worst, "{loose_worst:e} <= {worst:e}");
 }

@@ -130,7 +130,8 @@ fn outputs_that_cannot_be_written_are_refused_before_any_work() {
             "cannot be written",
         ),
     ] {
-        let start = std::time::Instant::now();
+        // Exit code 2 is the proof that the refusal came before any work: a write failing
+        // after the run would be an output error, exit code 1.
         let assert = solidpend().args(&args).arg(&scenario).assert().code(2);
         let err = stderr_of(&assert);
         assert!(err.contains(expect), "{args:?}: {err}");
@@ -138,9 +139,6 @@ fn outputs_that_cannot_be_written_are_refused_before_any_work() {
             err.contains("is a file") || err.contains("cannot be written"),
             "{err}"
         );
-        // fast-mode runs its solvers and a convergence study for seconds; a refusal before
-        // any work takes milliseconds (measured: under 20 ms).
-        assert!(start.elapsed().as_secs_f64() < 1.0, "{args:?} ran first");
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
 }

@@ -466,26 +466,29 @@ values = [0.75, 0.98]
     }
 }
 
+/// paper-h200 over eps: at eps = 14.86 with delta = 0.03 the slow mode sits on the forcing
+/// (measured: series-validity's point 23), and at Omega^2 = 1 (eps = 15 at mu = 0.75,
+/// omega_n^2 = 20) the printed and corrected series divide by zero. `{deltas}` is the delta
+/// axis's values.
+const RESONANCES: &str = r#"solvers = ["series-printed", "series-small-forcing"]
+[[axis]]
+key = "eps"
+values = [14.861813974730289, 14.998160470267299, 100.0]
+[[axis]]
+key = "delta"
+values = {deltas}
+[set]
+"time.duration" = 9.0
+"#;
+
 /// A failing point is rows with a status: a resonance (no periodic orbit) refuses every row
 /// of its point, a vanishing series denominator refuses that series only, a slack string
 /// fails every row, and a diverging rk4 fails its own row.
 #[test]
 fn failing_points_are_rows_with_their_status_and_message() {
     let dir = tempfile::tempdir().unwrap();
-    // paper-h200 over eps: at eps = 14.86 with delta = 0.03 the slow mode sits on the forcing
-    // (measured: series-validity's point 23), and at Omega^2 = 1 (eps = 15 at mu = 0.75,
-    // omega_n^2 = 20) the printed and corrected series divide by zero.
-    let body = r#"solvers = ["series-printed", "series-small-forcing"]
-[[axis]]
-key = "eps"
-values = [14.861813974730289, 14.998160470267299, 100.0]
-[[axis]]
-key = "delta"
-values = [0.03]
-[set]
-"time.duration" = 9.0
-"#;
-    let file = sweep_file(dir.path(), "fails", "paper-h200", body);
+    let body = RESONANCES.replace("{deltas}", "[0.03]");
+    let file = sweep_file(dir.path(), "fails", "paper-h200", &body);
     let out = dir.path().join("out");
     run_sweep(&file, &out, &[]).success();
     let got = rows_of(&file, &out);
@@ -550,17 +553,8 @@ values = [9.81, 1e5]
 #[test]
 fn maps_draw_refused_and_failed_cells_as_such() {
     let dir = tempfile::tempdir().unwrap();
-    let body = r#"solvers = ["series-printed", "series-small-forcing"]
-[[axis]]
-key = "eps"
-values = [14.861813974730289, 14.998160470267299, 100.0]
-[[axis]]
-key = "delta"
-values = [0.01, 0.03]
-[set]
-"time.duration" = 9.0
-"#;
-    let file = sweep_file(dir.path(), "hatch", "paper-h200", body);
+    let body = RESONANCES.replace("{deltas}", "[0.01, 0.03]");
+    let file = sweep_file(dir.path(), "hatch", "paper-h200", &body);
     let out = dir.path().join("out");
     run_sweep(&file, &out, &[]).success();
     let got = rows_of(&file, &out);
