@@ -37,13 +37,7 @@ impl<const N: usize, S: OdeSystem<N>> ODE<f64, [f64; N]> for Adapter<'_, S> {
 /// Integrates `system` from `y0` at `t0` to each of `t_eval` (increasing, all > t0 or equal to
 /// it) in turn and returns the states at exactly those times. An interval that needs more than
 /// `max_steps_per_interval` steps fails: the solution is running away, not the budget short.
-///
-/// One integration runs across all the sample times: before a step would pass the next
-/// sample, its size is cut to land on it, and the controller carries on from there (no
-/// restart, no new initial-step estimate per sample). So every output is a step end, never an
-/// interpolated value: the dense output of `differential-equations` 0.7.0's DOP853 is
-/// defective (its 7th-order `conpar` terms are nested with s and 1 - s swapped; a test
-/// measures 8e-9 at rtol 1e-12 where the steps themselves are good to 1e-12).
+/// [`solve_each`] is the same integration handing each state over as it is reached.
 pub fn solve<S: OdeSystem<N>, const N: usize>(
     system: &S,
     t0: f64,
@@ -52,16 +46,52 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
     tol: Tolerances,
     max_steps_per_interval: usize,
 ) -> Result<Dense<N>, Failure> {
-    let adapter = Adapter(system);
     let mut states = Vec::with_capacity(t_eval.len());
-    let t_end = t_eval.last().copied().unwrap_or(t0).max(t0);
+    let t_end = t_eval.last().copied().unwrap_or(t0);
+    let (steps, rhs_evals) = solve_each(
+        system,
+        t0,
+        y0,
+        t_eval.iter().copied(),
+        t_end,
+        tol,
+        max_steps_per_interval,
+        |_, y| states.push(*y),
+    )?;
+    Ok(Dense {
+        states,
+        steps,
+        rhs_evals,
+    })
+}
+
+/// Integrates `system` from `y0` at `t0` to each time of `t_eval` in turn (increasing, none
+/// below t0, the last equal to `t_end`), handing the state at exactly the i-th time to
+/// `on_state(i, y)`; returns (steps, right-hand-side evaluations).
+///
+/// One integration runs across all the sample times: before a step would pass the next
+/// sample, its size is cut to land on it, and the controller carries on from there (no
+/// restart, no new initial-step estimate per sample). So every output is a step end, never an
+/// interpolated value: the dense output of `differential-equations` 0.7.0's DOP853 is
+/// defective (its 7th-order `conpar` terms are nested with s and 1 - s swapped; a test
+/// measures 8e-9 at rtol 1e-12 where the steps themselves are good to 1e-12).
+#[allow(clippy::too_many_arguments)]
+pub fn solve_each<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    t0: f64,
+    y0: [f64; N],
+    t_eval: impl Iterator<Item = f64>,
+    t_end: f64,
+    tol: Tolerances,
+    max_steps_per_interval: usize,
+    mut on_state: impl FnMut(usize, &[f64; N]),
+) -> Result<(u64, u64), Failure> {
+    let adapter = Adapter(system);
     if t_end <= t0 {
-        states.extend(t_eval.iter().map(|_| y0));
-        return Ok(Dense {
-            states,
-            steps: 0,
-            rhs_evals: 0,
-        });
+        for (i, _) in t_eval.enumerate() {
+            on_state(i, &y0);
+        }
+        return Ok((0, 0));
     }
     let mut method = ExplicitRungeKutta::dop853()
         .rtol(tol.rtol)
@@ -76,7 +106,7 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
         .map_err(|e| fail(e, t0))?
         .function as u64;
     let mut steps = 0u64;
-    for &t_next in t_eval {
+    for (i, t_next) in t_eval.enumerate() {
         // A sample within rounding of the current time is reached (the landing step's end is
         // t + (t_next - t), which may differ from t_next in its last bit).
         let close = 4.0 * f64::EPSILON * t_next.abs().max(1.0);
@@ -100,13 +130,9 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
             steps += 1;
             in_interval += 1;
         }
-        states.push(*method.y());
+        on_state(i, method.y());
     }
-    Ok(Dense {
-        states,
-        steps,
-        rhs_evals,
-    })
+    Ok((steps, rhs_evals))
 }
 
 fn describe<const N: usize>(e: &Error<f64, [f64; N]>, max_steps: usize) -> String {

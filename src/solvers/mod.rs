@@ -1,10 +1,12 @@
 //! The solver implementations and the one place a validated [`SolverSpec`] becomes a running
 //! [`Solver`] ([`build`]).
 //!
-//! Each solver lives in its own module and returns a [`Trajectory`] on the scenario's common
-//! sample grid, in the paper's convention (theta, phi from the downward vertical, rad and
-//! rad/s), with typed [`Diagnostics`] beside the states. Solvers do no I/O and never re-check
-//! their input. A new solver is one module here, one [`SolverId`](crate::spec::SolverId) in the
+//! Each solver lives in its own module and pushes its output, one [`Sample`] at a time, on the
+//! scenario's common sample grid into a [`Samples`] sink, in the paper's convention (theta, phi
+//! from the downward vertical, rad and rad/s), with its diagnostics beside each state. So a
+//! caller holds only what it keeps: the analysis folds samples into metrics as they arrive,
+//! and a [`Trajectory`] (what [`run`] returns) collects them all. Solvers do no I/O and never
+//! re-check their input. A new solver is one module here, one [`SolverId`](crate::spec::SolverId) in the
 //! registry and one arm in [`build`].
 
 mod diagnostics;
@@ -24,8 +26,6 @@ use serde::Serialize;
 use crate::error::SolveError;
 use crate::model::{Groups, Params, State};
 use crate::spec::{Body, SolverId, SolverSpec, TimeGrid};
-
-pub use diagnostics::diagnostics_of;
 
 /// The one place a spec becomes a solver.
 pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
@@ -103,8 +103,48 @@ impl Diagnostics {
     }
 }
 
-/// A solver's result on the common grid.
-#[derive(Clone, Debug, PartialEq)]
+/// One sample of a solver's output: the state at sample `k` of the grid (time `t`) and the
+/// diagnostics the solver provides (each `None` when it does not; a solver provides the same
+/// ones at every sample).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub k: usize,
+    /// s.
+    pub t: f64,
+    pub state: State,
+    /// The string tension, N: the exact model's at the sampled state for the ODE solvers, the
+    /// joint's for the engine (negative: a real string would be slack).
+    pub tension: Option<f64>,
+    /// E(t) - E(0) - W(t), J, with W the work the anchor has done along this trajectory.
+    pub energy_residual: Option<f64>,
+    /// The engine's string-length error |O1 O2| - l, m.
+    pub drift: Option<f64>,
+    /// Whether the engine's rope carried no force in the step that ended at the sample.
+    pub slack: Option<bool>,
+}
+
+impl Sample {
+    /// A bare state at sample `k`, time `t`, without diagnostics.
+    pub fn bare(k: usize, t: f64, state: State) -> Sample {
+        Sample {
+            k,
+            t,
+            state,
+            tension: None,
+            energy_residual: None,
+            drift: None,
+            slack: None,
+        }
+    }
+}
+
+/// Where a solver's samples go, in grid order, as they are made.
+pub trait Samples {
+    fn push(&mut self, sample: &Sample);
+}
+
+/// A solver's result on the common grid, every sample kept.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trajectory {
     /// Sample times, s (the grid's).
     pub t: Vec<f64>,
@@ -115,15 +155,55 @@ pub struct Trajectory {
     pub cost: Cost,
 }
 
-/// A solver: one required method, pure computation.
-pub trait Solver {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError>;
+impl Samples for Trajectory {
+    fn push(&mut self, s: &Sample) {
+        let first = self.t.is_empty();
+        self.t.push(s.t);
+        self.states.push(s.state);
+        let d = &mut self.diagnostics;
+        for (column, value) in [
+            (&mut d.tension, s.tension),
+            (&mut d.energy_residual, s.energy_residual),
+            (&mut d.drift, s.drift),
+        ] {
+            if first && value.is_some() {
+                *column = Some(Vec::new());
+            }
+            if let (Some(c), Some(v)) = (column.as_mut(), value) {
+                c.push(v);
+            }
+        }
+        if first && s.slack.is_some() {
+            d.slack = Some(Vec::new());
+        }
+        if let (Some(c), Some(v)) = (d.slack.as_mut(), s.slack) {
+            c.push(v);
+        }
+    }
 }
 
-/// Builds and runs one solver, timing it.
-pub fn run(spec: &SolverSpec, problem: &Problem) -> Result<Trajectory, SolveError> {
+/// A solver: one required method, pure computation. It pushes every sample of the grid into
+/// `out` in order and returns what it spent; on failure it stops where it failed (the
+/// samples pushed so far are then incomplete).
+pub trait Solver {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError>;
+}
+
+/// Builds and runs one solver into `out`, timing it.
+pub fn stream(
+    spec: &SolverSpec,
+    problem: &Problem,
+    out: &mut dyn Samples,
+) -> Result<Cost, SolveError> {
     let start = Instant::now();
-    let mut trajectory = build(spec).solve(problem)?;
-    trajectory.cost.wall_s = start.elapsed().as_secs_f64();
+    let mut cost = build(spec).solve(problem, out)?;
+    cost.wall_s = start.elapsed().as_secs_f64();
+    Ok(cost)
+}
+
+/// Builds and runs one solver, timing it, and keeps every sample.
+pub fn run(spec: &SolverSpec, problem: &Problem) -> Result<Trajectory, SolveError> {
+    let mut trajectory = Trajectory::default();
+    trajectory.cost = stream(spec, problem, &mut trajectory)?;
     Ok(trajectory)
 }

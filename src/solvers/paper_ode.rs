@@ -4,7 +4,7 @@
 
 use super::rk4::fixed_step_trajectory;
 use super::system::PaperSystem;
-use super::{Problem, Solver, Trajectory};
+use super::{Cost, Problem, Samples, Solver};
 use crate::error::SolveError;
 
 /// RK4 with fixed step `dt_s` (s) on the paper's ODE.
@@ -13,11 +13,11 @@ pub struct PaperOde {
 }
 
 impl Solver for PaperOde {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
         let system = PaperSystem {
             params: problem.params,
             groups: problem.groups,
         };
-        fixed_step_trajectory("paper-ode", &system, problem, self.dt_s)
+        fixed_step_trajectory("paper-ode", &system, problem, self.dt_s, out)
     }
 }

@@ -8,7 +8,7 @@
 
 use super::rk4::fixed_step_trajectory;
 use super::system::OdeSystem;
-use super::{Problem, Solver, Trajectory};
+use super::{Cost, Problem, Samples, Solver};
 use crate::error::SolveError;
 use crate::model::{Groups, Params, diagnostics, paper_ode};
 
@@ -37,11 +37,11 @@ impl OdeSystem<5> for ConsistentSystem<'_> {
 }
 
 impl Solver for PaperOdeConsistent {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
         let system = ConsistentSystem {
             params: problem.params,
             groups: problem.groups,
         };
-        fixed_step_trajectory("paper-ode-consistent", &system, problem, self.dt_s)
+        fixed_step_trajectory("paper-ode-consistent", &system, problem, self.dt_s, out)
     }
 }

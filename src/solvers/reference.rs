@@ -1,9 +1,9 @@
 //! The `reference` solver: DOP853 on the exact equations at tight tolerances, output exactly at
 //! the sample times. It always runs; every other solver is measured against it.
 
-use super::diagnostics::{augmented, from_augmented};
+use super::diagnostics::{Augmented, augmented};
 use super::system::ExactSystem;
-use super::{Cost, Problem, Solver, Trajectory, dop853};
+use super::{Cost, Problem, Samples, Solver, dop853};
 use crate::error::SolveError;
 use crate::spec::Tolerances;
 
@@ -16,29 +16,31 @@ pub struct Reference {
 }
 
 impl Solver for Reference {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
         let system = ExactSystem {
             params: problem.params,
         };
-        let t = problem.grid.times();
-        let dense = dop853::solve(
+        let grid = problem.grid;
+        let mut samples = Augmented::new(problem.params, out);
+        let (steps, rhs_evals) = dop853::solve_each(
             &system,
             0.0,
             augmented(problem.initial),
-            &t,
+            (0..grid.n_samples()).map(|k| grid.time(k)),
+            grid.duration_s(),
             self.tol,
             MAX_STEPS_PER_SAMPLE,
+            |k, y| samples.push(k, grid.time(k), y),
         )
         .map_err(|f| SolveError::Failed {
             solver: "reference".into(),
             t_s: f.t_s,
             message: f.message,
         })?;
-        let cost = Cost {
+        Ok(Cost {
             wall_s: 0.0,
-            steps: dense.steps,
-            rhs_evals: Some(dense.rhs_evals),
-        };
-        Ok(from_augmented(problem.params, t, &dense.states, cost))
+            steps,
+            rhs_evals: Some(rhs_evals),
+        })
     }
 }

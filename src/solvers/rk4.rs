@@ -2,9 +2,9 @@
 //! state lives on the stack and a step allocates nothing. The `rk4` solver runs it on the
 //! exact equations.
 
-use super::diagnostics::{augmented, from_augmented};
+use super::diagnostics::{Augmented, augmented};
 use super::system::{ExactSystem, OdeSystem};
-use super::{Cost, Problem, Solver, Trajectory};
+use super::{Cost, Problem, Samples, Solver};
 use crate::error::SolveError;
 use crate::spec::TimeGrid;
 
@@ -14,11 +14,11 @@ pub struct Rk4 {
 }
 
 impl Solver for Rk4 {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
         let system = ExactSystem {
             params: problem.params,
         };
-        fixed_step_trajectory("rk4", &system, problem, self.dt_s)
+        fixed_step_trajectory("rk4", &system, problem, self.dt_s, out)
     }
 }
 
@@ -59,34 +59,65 @@ pub fn integrate<S: OdeSystem<N>, const N: usize>(
     grid: TimeGrid,
     dt: f64,
 ) -> (Vec<[f64; N]>, u64) {
-    let per_sample = (grid.sample_s / dt).round() as u64;
     let mut out = Vec::with_capacity(grid.n_intervals + 1);
+    let steps = integrate_each(system, y0, grid, dt, |_, y| {
+        out.push(*y);
+        true
+    });
+    (out, steps)
+}
+
+/// As [`integrate`], handing each sample `k`'s state to `on_sample` as it is reached instead
+/// of keeping it; `on_sample` returning `false` stops the integration there. Returns the
+/// number of steps taken.
+pub fn integrate_each<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    y0: [f64; N],
+    grid: TimeGrid,
+    dt: f64,
+    mut on_sample: impl FnMut(usize, &[f64; N]) -> bool,
+) -> u64 {
+    let per_sample = (grid.sample_s / dt).round() as u64;
     let mut y = y0;
-    out.push(y);
     let mut k: u64 = 0;
-    for _ in 0..grid.n_intervals {
+    if !on_sample(0, &y) {
+        return k;
+    }
+    for i in 1..=grid.n_intervals {
         for _ in 0..per_sample {
             y = step(system, k as f64 * dt, &y, dt);
             k += 1;
         }
-        out.push(y);
+        if !on_sample(i, &y) {
+            break;
+        }
     }
-    (out, k)
+    k
 }
 
-/// Runs a fixed-step RK4 on an augmented (state + work) system and packs the trajectory,
-/// failing with the first time the state stops being finite.
+/// Runs a fixed-step RK4 on an augmented (state + work) system into `out`, failing with the
+/// first sample time at which the state stops being finite.
 pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
     id: &str,
     system: &S,
     problem: &Problem,
     dt: f64,
-) -> Result<Trajectory, SolveError> {
-    let (ys, steps) = integrate(system, augmented(problem.initial), problem.grid, dt);
-    let t = problem.grid.times();
-    if let Some(k) = ys.iter().position(|y| y.iter().any(|v| !v.is_finite())) {
+    out: &mut dyn Samples,
+) -> Result<Cost, SolveError> {
+    let grid = problem.grid;
+    let mut samples = Augmented::new(problem.params, out);
+    let mut diverged: Option<(usize, [f64; 5])> = None;
+    let steps = integrate_each(system, augmented(problem.initial), grid, dt, |k, y| {
+        if y.iter().any(|v| !v.is_finite()) {
+            diverged = Some((k, *y));
+            return false;
+        }
+        samples.push(k, grid.time(k), y);
+        true
+    });
+    if let Some((k, y)) = diverged {
         const NAMES: [&str; 5] = ["theta", "phi", "theta_dot", "phi_dot", "the anchor's work"];
-        let which: Vec<&str> = ys[k]
+        let which: Vec<&str> = y
             .iter()
             .zip(NAMES)
             .filter(|(v, _)| !v.is_finite())
@@ -94,7 +125,7 @@ pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
             .collect();
         return Err(SolveError::Failed {
             solver: id.to_string(),
-            t_s: t[k],
+            t_s: grid.time(k),
             message: format!(
                 "{} no longer finite: the integration diverged (dt = {dt} s; a smaller dt may \
                  hold)",
@@ -102,10 +133,9 @@ pub(super) fn fixed_step_trajectory<S: OdeSystem<5>>(
             ),
         });
     }
-    let cost = Cost {
+    Ok(Cost {
         wall_s: 0.0,
         steps,
         rhs_evals: Some(4 * steps),
-    };
-    Ok(from_augmented(problem.params, t, &ys, cost))
+    })
 }

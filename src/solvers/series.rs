@@ -4,7 +4,7 @@
 //! response only, so it is compared fairly with numerical solvers that start on the exact
 //! periodic orbit or on the series' own state.
 
-use super::{Cost, Diagnostics, Problem, Solver, Trajectory};
+use super::{Cost, Problem, Sample, Samples, Solver};
 use crate::error::SolveError;
 use crate::spec::SeriesSpec;
 
@@ -13,20 +13,18 @@ pub struct Series {
 }
 
 impl Solver for Series {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
         let p = problem.params;
         let harmonics = crate::series::harmonics(self.spec, p, problem.groups);
-        let t = problem.grid.times();
-        let states = t.iter().map(|&t| harmonics.state(p.omega, t)).collect();
-        Ok(Trajectory {
-            t,
-            states,
-            diagnostics: Diagnostics::default(),
-            cost: Cost {
-                wall_s: 0.0,
-                steps: 0,
-                rhs_evals: None,
-            },
+        let grid = problem.grid;
+        for k in 0..grid.n_samples() {
+            let t = grid.time(k);
+            out.push(&Sample::bare(k, t, harmonics.state(p.omega, t)));
+        }
+        Ok(Cost {
+            wall_s: 0.0,
+            steps: 0,
+            rhs_evals: None,
         })
     }
 }

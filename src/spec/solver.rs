@@ -292,6 +292,16 @@ impl TimeGrid {
             .collect()
     }
 
+    /// The time of sample `k`, s: k * sample, as in [`TimeGrid::times`].
+    pub fn time(&self, k: usize) -> f64 {
+        k as f64 * self.sample_s
+    }
+
+    /// The number of samples.
+    pub fn n_samples(&self) -> usize {
+        self.n_intervals + 1
+    }
+
     /// The final time, s.
     pub fn duration_s(&self) -> f64 {
         self.n_intervals as f64 * self.sample_s

@@ -15,7 +15,7 @@ use super::rapier::prelude::*;
 
 use crate::error::SolveError;
 use crate::model::{Params, State};
-use crate::solvers::{Cost, Diagnostics, Problem, Trajectory};
+use crate::solvers::{Cost, Problem, Sample, Samples};
 use crate::spec::{Body, EngineConfig, ShapeKind, SolverSpec, StringModel};
 
 /// The distance formulation's motor stiffness: docs/engine.md measured 1e6 drifting 1.7e-5 m

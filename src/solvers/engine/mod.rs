@@ -18,7 +18,7 @@
 mod f32;
 mod f64;
 
-use super::{Problem, Solver, Trajectory};
+use super::{Cost, Problem, Samples, Solver};
 use crate::error::SolveError;
 use crate::spec::{EngineConfig, Precision};
 
@@ -28,10 +28,10 @@ pub struct Engine {
 }
 
 impl Solver for Engine {
-    fn solve(&self, problem: &Problem) -> Result<Trajectory, SolveError> {
+    fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
         match self.config.precision {
-            Precision::F64 => f64::simulate(problem, &self.config),
-            Precision::F32 => f32::simulate(problem, &self.config),
+            Precision::F64 => f64::simulate(problem, &self.config, out),
+            Precision::F32 => f32::simulate(problem, &self.config, out),
         }
     }
 }

@@ -5,6 +5,7 @@
 //! engine settings (dt 1e-3 s, 4 substeps), for every formulation, in this precision.
 
 use super::*;
+use crate::solvers::Trajectory;
 use crate::spec::{Precision, SolverSpec, TimeGrid, Tolerances};
 
 /// (name, params, initial state, duration in s).
@@ -66,7 +67,8 @@ fn errors(p: &Params, x0: State, seconds: f64, string: StringModel, rates: Rates
         string,
         precision: Precision::F64, // a label only; `Real` decides
     };
-    let engine = run(&problem, &config, rates).unwrap();
+    let mut engine = Trajectory::default();
+    run(&problem, &config, rates, &mut engine).unwrap();
     std::array::from_fn(|q| {
         engine
             .states

@@ -111,8 +111,12 @@ fn wrap(a: f64) -> f64 {
 }
 
 /// Runs the engine over the problem's grid.
-pub fn simulate(problem: &Problem, config: &EngineConfig) -> Result<Trajectory, SolveError> {
-    run(problem, config, Rates::Central)
+pub fn simulate(
+    problem: &Problem,
+    config: &EngineConfig,
+    out: &mut dyn Samples,
+) -> Result<Cost, SolveError> {
+    run(problem, config, Rates::Central, out)
 }
 
 /// Runs the engine over the problem's grid, reading the rates with `rates`. One step more
@@ -121,7 +125,8 @@ pub(super) fn run(
     problem: &Problem,
     config: &EngineConfig,
     rates: Rates,
-) -> Result<Trajectory, SolveError> {
+    out: &mut dyn Samples,
+) -> Result<Cost, SolveError> {
     let p = problem.params;
     let grid = problem.grid;
     let dt = config.dt_s;
@@ -129,21 +134,21 @@ pub(super) fn run(
     let per_sample = (grid.sample_s / dt).round() as u64;
     let last_step = per_sample * grid.n_intervals as u64 + 1;
     let mut rig = build(problem, config);
-    let n = grid.n_intervals + 1;
-    let t = grid.times();
     let x0 = problem.initial;
     // At t = 0 the velocities are the initial state's, set exactly: no lag to correct.
     let first = observe(&rig, p, 0.0, [x0[0], x0[1]]);
     let has_joint = config.string != StringModel::Multibody;
-    let mut states = Vec::with_capacity(n);
-    let mut drift = Vec::with_capacity(n);
-    let mut slack = Vec::with_capacity(n);
-    let mut tension = Vec::with_capacity(n);
-    let mut record = |obs: &Obs, rate: [f64; 2], force: f64| {
-        states.push([obs.angles[0], obs.angles[1], rate[0], rate[1]]);
-        drift.push(obs.drift);
-        slack.push(obs.slack);
-        tension.push(force);
+    let is_rope = config.string == StringModel::Rope;
+    let mut record = |i: usize, obs: &Obs, rate: [f64; 2], force: f64| {
+        out.push(&Sample {
+            k: i,
+            t: grid.time(i),
+            state: [obs.angles[0], obs.angles[1], rate[0], rate[1]],
+            tension: has_joint.then_some(force),
+            energy_residual: None,
+            drift: Some(obs.drift),
+            slack: is_rope.then_some(obs.slack),
+        });
     };
     let (mut before, mut at) = (first, first);
     for k in 1..=last_step {
@@ -158,7 +163,7 @@ pub(super) fn run(
                 slack: false,
                 ..first
             };
-            record(&t0, first.rates, self::tension(p, &at, &next, &at, dt));
+            record(0, &t0, first.rates, self::tension(p, &at, &next, &at, dt));
         }
         // The step before this one ended on a sample (k - 1 > 0): finish that sample.
         if k >= 2 && (k - 1) % per_sample == 0 {
@@ -192,32 +197,21 @@ pub(super) fn run(
                     .collect();
                 return Err(SolveError::Failed {
                     solver: SolverSpec::Engine(*config).id().to_string(),
-                    t_s: t[i],
+                    t_s: grid.time(i),
                     message: format!(
                         "the engine's {} no longer finite: its bodies flew apart",
                         which.join(", ") + if which.len() == 1 { " is" } else { " are" }
                     ),
                 });
             }
-            record(&at, rate, force);
+            record(i, &at, rate, force);
         }
         before = at;
         at = next;
     }
-    let diagnostics = Diagnostics {
-        tension: has_joint.then_some(tension),
-        drift: Some(drift),
-        slack: (config.string == StringModel::Rope).then_some(slack),
-        ..Diagnostics::default()
-    };
-    Ok(Trajectory {
-        t,
-        states,
-        diagnostics,
-        cost: Cost {
-            wall_s: 0.0,
-            steps: last_step,
-            rhs_evals: None,
-        },
+    Ok(Cost {
+        wall_s: 0.0,
+        steps: last_step,
+        rhs_evals: None,
     })
 }
