@@ -19,7 +19,7 @@ fn benches(c: &mut Criterion) {
             .unwrap();
         group.bench_function(format!("{jobs} worker(s)"), |b| {
             b.iter(|| {
-                pool.install(|| analysis::execute(prepared.clone(), &|_| {}))
+                pool.install(|| analysis::execute(prepared.clone(), &|_| {}, &analysis::Nowhere))
                     .unwrap()
             })
         });

@@ -69,7 +69,8 @@ fn benches(c: &mut Criterion) {
     // What the report adds to a run: rendering report.md, report.html and the SVG figures of
     // the default scenario with every solver (nine trajectories of 1801 samples).
     let prepared = solidpend::analysis::prepare(Scenario::embedded_default(), None).unwrap();
-    let outcome = solidpend::analysis::execute(prepared, &|_| {}).unwrap();
+    let outcome =
+        solidpend::analysis::execute(prepared, &|_| {}, &solidpend::analysis::Nowhere).unwrap();
     let mut group = c.benchmark_group("report");
     group.sample_size(10);
     group.bench_function("render paper-h200, all solvers", |b| {

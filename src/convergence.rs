@@ -8,9 +8,8 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::analysis::convergence::{self, Convergence};
-use crate::analysis::{Prepared, metrics};
+use crate::analysis::{Prepared, ReferenceRun};
 use crate::error::{InputError, SolveError};
-use crate::solvers;
 use crate::spec::{SolverId, SolverKind, SolverSpec};
 
 /// The levels a study may take: at least three for a self-convergence order; each doubles the
@@ -64,18 +63,15 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
         .into());
     }
     let problem = prepared.problem();
-    let reference = solvers::run(&sc.solvers[0], &problem)?;
-    let amplitudes = metrics::amplitudes(&reference.states);
+    let reference = ReferenceRun::run(&sc.solvers[0], &problem, None)?;
     let yardstick = convergence::yardstick(&problem, &sc.solvers[0], &reference.states)?;
     let one = |spec: &SolverSpec| -> Result<Convergence, SolveError> {
-        let base = solvers::run(spec, &problem)?;
-        convergence::study(
+        convergence::study_levels(
             &problem,
             &reference.states,
-            &amplitudes,
+            &reference.amplitudes,
             yardstick,
             spec,
-            &base,
             levels,
         )
     };

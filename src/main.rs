@@ -7,6 +7,15 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Large buffers (the reference's states, a study's coarse level: 32 bytes a sample) are
+    // mapped and unmapped whole. Without a fixed threshold glibc raises it after the first
+    // such buffer is freed and serves the next from a thread's arena, which keeps freed
+    // memory resident: measured on a 10^6-sample paper-h200 run, 139 MB peak instead of 110.
+    // SAFETY: mallopt only sets an allocator parameter; it is called before any thread starts.
+    #[cfg(target_env = "gnu")]
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
     match cli::main() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -22,7 +22,7 @@ use serde::Serialize;
 use super::metrics::{self, ErrorMetrics};
 use crate::error::SolveError;
 use crate::model::State;
-use crate::solvers::{self, Problem, Trajectory};
+use crate::solvers::{self, Cost, Problem, Sample, Samples};
 use crate::spec::{SolverSpec, Tolerances};
 
 /// An angle error below this fraction of the angle amplitude is rounding: about 1e5 ulps of
@@ -77,7 +77,8 @@ pub enum Finding {
     NoConvergence,
 }
 
-/// The extrapolated trajectory and its error against the reference.
+/// The extrapolated trajectory's error against the reference (its states are written, as they
+/// are computed, as `<solver>.extrapolated.csv`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Extrapolated {
     /// The integer order p used.
@@ -85,9 +86,6 @@ pub struct Extrapolated {
     /// The larger of its theta and phi max-abs errors against the reference, rad.
     pub error: f64,
     pub metrics: ErrorMetrics,
-    /// Its states on the sample grid (written as `<solver>.extrapolated.csv`).
-    #[serde(skip)]
-    pub states: Vec<State>,
 }
 
 /// A finished convergence study of one solver.
@@ -110,6 +108,9 @@ pub struct Convergence {
 /// epsilon the controller only chases rounding.
 pub const TIGHTEST_RTOL: f64 = 1e-14;
 
+/// The extrapolation orders a study can use.
+const ORDERS: std::ops::RangeInclusive<u32> = 1..=8;
+
 /// The reference's own accuracy: the max theta/phi difference (rad) between its trajectory
 /// `states` (made with `spec`) and a rerun at 100x tighter tolerances.
 pub fn yardstick(
@@ -124,131 +125,388 @@ pub fn yardstick(
         rtol: (tol.rtol / 100.0).max(TIGHTEST_RTOL),
         atol: tol.atol / 100.0,
     });
-    let finer = solvers::run(&tight, problem)?;
-    Ok(angle_difference(states, &finer.states))
+    let mut gap = AngleGap {
+        against: states,
+        gap: 0.0,
+    };
+    solvers::stream(&tight, problem, &mut gap)?;
+    Ok(gap.gap)
 }
 
-/// Reruns `spec` (whose run at its own dt is `base`) at dt/2, ..., dt/2^(levels-1) and
-/// analyses the levels against `reference` (whose response amplitudes are `amplitudes`, and
-/// whose own accuracy is `yardstick` rad, measured by the caller).
+/// max over the samples of |x - against| in theta and phi, rad, folded.
+struct AngleGap<'a> {
+    against: &'a [State],
+    gap: f64,
+}
+
+impl Samples for AngleGap<'_> {
+    fn push(&mut self, s: &Sample) {
+        self.gap = angle_gap(self.gap, &s.state, &self.against[s.k]);
+    }
+}
+
+fn angle_gap(m: f64, x: &State, y: &[f64]) -> f64 {
+    m.max((x[0] - y[0]).abs()).max((x[1] - y[1]).abs())
+}
+
+/// A stored level, kept only for its comparison with the next one run: whole states for the
+/// coarse level of the extrapolation, theta and phi for the others.
+enum Stored {
+    Full(Vec<State>),
+    Angles(Vec<[f64; 2]>),
+}
+
+impl Stored {
+    fn angles(&self, k: usize) -> [f64; 2] {
+        match self {
+            Stored::Full(v) => [v[k][0], v[k][1]],
+            Stored::Angles(v) => v[k],
+        }
+    }
+}
+
+/// The fold of one level: its angle error against the reference, its angle difference from a
+/// stored neighbour level, what it stores itself, and (for the finest level) the extrapolation
+/// against the stored coarse level at every candidate order, and a spill of its states.
+struct LevelFold<'a> {
+    reference: &'a [State],
+    neighbour: Option<&'a Stored>,
+    store: Option<Stored>,
+    error: f64,
+    difference: f64,
+    candidates: Option<(&'a [State], Vec<metrics::Accumulated>)>,
+    spill: Option<std::io::BufWriter<std::fs::File>>,
+    spill_error: Option<std::io::Error>,
+    tee: Option<&'a mut (dyn Samples + Send)>,
+}
+
+impl<'a> LevelFold<'a> {
+    fn new(reference: &'a [State]) -> LevelFold<'a> {
+        LevelFold {
+            reference,
+            neighbour: None,
+            store: None,
+            error: 0.0,
+            difference: 0.0,
+            candidates: None,
+            spill: None,
+            spill_error: None,
+            tee: None,
+        }
+    }
+}
+
+impl Samples for LevelFold<'_> {
+    fn push(&mut self, s: &Sample) {
+        let (k, x) = (s.k, &s.state);
+        self.error = angle_gap(self.error, x, &self.reference[k]);
+        if let Some(n) = self.neighbour {
+            self.difference = angle_gap(self.difference, x, &n.angles(k));
+        }
+        match self.store.as_mut() {
+            Some(Stored::Full(v)) => v.push(*x),
+            Some(Stored::Angles(v)) => v.push([x[0], x[1]]),
+            None => {}
+        }
+        if let Some((coarse, candidates)) = self.candidates.as_mut() {
+            for (p, c) in ORDERS.zip(candidates.iter_mut()) {
+                c.add(&extrapolate(&coarse[k], x, p), &self.reference[k]);
+            }
+        }
+        if let Some(w) = self.spill.as_mut()
+            && self.spill_error.is_none()
+        {
+            use std::io::Write as _;
+            let bytes: Vec<u8> = x.iter().flat_map(|v| v.to_le_bytes()).collect();
+            if let Err(e) = w.write_all(&bytes) {
+                self.spill_error = Some(e);
+            }
+        }
+        if let Some(tee) = self.tee.as_mut() {
+            tee.push(s);
+        }
+    }
+}
+
+/// x_f + (x_f - x_c) / (2^p - 1).
+fn extrapolate(coarse: &State, fine: &State, order: u32) -> State {
+    let factor = 1.0 / (2f64.powi(order as i32) - 1.0);
+    std::array::from_fn(|q| fine[q] + (fine[q] - coarse[q]) * factor)
+}
+
+/// What a study measured, before the reference's own accuracy decides what it means.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    pub levels: Vec<Level>,
+    pub differences: Vec<f64>,
+    pub self_order: Option<f64>,
+    pub extrapolated: Option<Extrapolated>,
+}
+
+/// Where a study's extrapolated trajectory goes: a scratch file the finest level is spilled
+/// to (read back once the order is known) and the sink its samples are written into.
+pub struct Extrapolation<'a> {
+    pub scratch: std::fs::File,
+    pub open: &'a (dyn Fn() -> Option<Box<dyn Samples + Send + 'a>> + Sync),
+}
+
+/// The study of `spec` at dt, dt/2, ..., dt/2^(levels-1), against `reference` (whose response
+/// amplitudes are `amplitudes`). The run at dt itself is the solver's main run: its samples
+/// go to `base` as it is made, and its cost is returned beside the study. A finer level that
+/// fails fails the study (the inner error) but not the main run (the outer one).
+///
+/// Memory does not grow with the levels: the coarse level of the extrapolation (dt/2^(n-2))
+/// runs first and is kept whole; the coarser levels down to the main run follow, each kept as
+/// theta and phi only until the next has been compared with it; the finest level, last, is
+/// folded against the coarse one at every candidate order, and spilled to
+/// `extrapolation`'s scratch file so that the extrapolated trajectory can be written once its
+/// order is known. With three levels (the default), one level is held: 32 bytes a sample.
 pub fn study(
+    problem: &Problem,
+    reference: &[State],
+    amplitudes: &[f64; 4],
+    spec: &SolverSpec,
+    levels: u32,
+    base: &mut (dyn Samples + Send),
+    extrapolation: Option<Extrapolation>,
+) -> Result<(Cost, Result<Measured, SolveError>), SolveError> {
+    let dt0 = spec
+        .dt_s()
+        .expect("convergence studies take fixed-step solvers");
+    assert!(levels >= 3, "a study takes at least three levels");
+    let n = levels as usize;
+    let substeps = match spec {
+        SolverSpec::Engine(c) => Some(c.substeps),
+        _ => None,
+    };
+    let dt = |k: usize| dt0 / 2f64.powi(k as i32);
+    let at = |k: usize| spec.with_dt(dt(k)).expect("fixed-step");
+    let plain_base = |base: &mut (dyn Samples + Send)| solvers::stream(spec, problem, base);
+    // The coarse level, kept whole.
+    let mut fold = LevelFold::new(reference);
+    fold.store = Some(Stored::Full(Vec::with_capacity(problem.grid.n_samples())));
+    let coarse_cost = match solvers::stream(&at(n - 2), problem, &mut fold) {
+        Ok(c) => c,
+        Err(e) => return Ok((plain_base(base)?, Err(e))),
+    };
+    let (coarse_error, coarse) = (fold.error, fold.store.take().expect("stored"));
+    let Stored::Full(coarse_states) = &coarse else {
+        unreachable!("stored whole")
+    };
+    // (level, cost, error, difference from the next finer level)
+    type Run = (usize, Cost, f64, f64);
+    let mut coarser = || -> Result<(Vec<Run>, Result<Cost, SolveError>), SolveError> {
+        let mut runs = Vec::new();
+        let mut next: Option<Stored> = None;
+        for k in (1..n - 2).rev() {
+            let mut fold = LevelFold::new(reference);
+            fold.neighbour = Some(next.as_ref().unwrap_or(&coarse));
+            fold.store = Some(Stored::Angles(Vec::with_capacity(problem.grid.n_samples())));
+            let cost = solvers::stream(&at(k), problem, &mut fold)?;
+            runs.push((k, cost, fold.error, fold.difference));
+            next = fold.store.take();
+        }
+        let mut fold = LevelFold::new(reference);
+        fold.neighbour = Some(next.as_ref().unwrap_or(&coarse));
+        fold.tee = Some(&mut *base);
+        let cost = solvers::stream(spec, problem, &mut fold);
+        if let Ok(c) = cost {
+            runs.push((0, c, fold.error, fold.difference));
+        }
+        Ok((runs, cost))
+    };
+    let mut scratch = extrapolation
+        .as_ref()
+        .and_then(|e| e.scratch.try_clone().ok());
+    let mut finest =
+        || -> Result<(Run, Vec<metrics::Accumulated>, Option<std::io::Error>), SolveError> {
+            let mut fold = LevelFold::new(reference);
+            fold.neighbour = Some(&coarse);
+            fold.candidates = Some((coarse_states, vec![metrics::Accumulated::default(); 8]));
+            fold.spill = scratch.take().map(std::io::BufWriter::new);
+            let cost = solvers::stream(&at(n - 1), problem, &mut fold)?;
+            let spill_error = match fold.spill.take().map(|w| w.into_inner()) {
+                Some(Err(e)) => Some(e.into_error()),
+                _ => fold.spill_error.take(),
+            };
+            let candidates = fold.candidates.take().expect("set").1;
+            Ok((
+                (n - 1, cost, fold.error, fold.difference),
+                candidates,
+                spill_error,
+            ))
+        };
+    // One after the other: a join here would let a waiting worker start another study (and
+    // hold a second coarse level); the studies themselves run in parallel.
+    let (coarser, finest) = (coarser(), finest());
+    // A level that fails fails the study; only the main run's own failure fails the run.
+    let (mut runs, base_cost) = match coarser {
+        Ok((runs, Ok(cost))) => (runs, cost),
+        Ok((_, Err(e))) => return Err(e),
+        Err(e) => return Ok((plain_base(base)?, Err(e))),
+    };
+    let (finest_run, candidates, spill_error) = match finest {
+        Ok(f) => f,
+        Err(e) => return Ok((base_cost, Err(e))),
+    };
+    // The difference of levels k and k + 1 is measured on whichever of them ran second: the
+    // coarser for the chain, the finest for the coarse level.
+    runs.push((n - 2, coarse_cost, coarse_error, finest_run.3));
+    runs.push((n - 1, finest_run.1, finest_run.2, f64::NAN));
+    runs.sort_by_key(|r| r.0);
+    let mut out: Vec<Level> = Vec::with_capacity(n);
+    for &(k, cost, error, _) in &runs {
+        out.push(Level {
+            dt_s: dt(k),
+            substeps,
+            error,
+            order: out.last().map(|l| (l.error / error).log2()),
+            wall_s: cost.wall_s,
+        });
+    }
+    let differences: Vec<f64> = runs[..n - 1].iter().map(|r| r.3).collect();
+    let self_order = {
+        let m = differences.len();
+        Some((differences[m - 2] / differences[m - 1]).log2())
+    }
+    .filter(|p| p.is_finite());
+    let n_samples = reference.len();
+    let extrapolated = self_order.filter(|&p| p >= 0.5).map(|p| {
+        let order = p.round().clamp(1.0, 8.0) as u32;
+        let metrics = candidates[(order - 1) as usize].metrics(n_samples, amplitudes);
+        Extrapolated {
+            order,
+            error: metrics.angle_error(),
+            metrics,
+        }
+    });
+    if let (Some(e), Some(x)) = (extrapolation, &extrapolated) {
+        if let Some(err) = spill_error {
+            return Ok((
+                base_cost,
+                Err(SolveError::Failed {
+                    solver: spec.id().to_string(),
+                    t_s: 0.0,
+                    message: format!("its extrapolation could not be spilled to disk: {err}"),
+                }),
+            ));
+        }
+        if let Some(mut sink) = (e.open)() {
+            replay(e.scratch, coarse_states, x.order, problem.grid, &mut *sink).map_err(|err| {
+                SolveError::Failed {
+                    solver: spec.id().to_string(),
+                    t_s: 0.0,
+                    message: format!("its extrapolation could not be read back: {err}"),
+                }
+            })?;
+        }
+    }
+    Ok((
+        base_cost,
+        Ok(Measured {
+            levels: out,
+            differences,
+            self_order,
+            extrapolated,
+        }),
+    ))
+}
+
+/// Reads the finest level back from `scratch` and writes the extrapolation at `order` against
+/// `coarse` into `sink`.
+fn replay(
+    mut scratch: std::fs::File,
+    coarse: &[State],
+    order: u32,
+    grid: crate::spec::TimeGrid,
+    sink: &mut dyn Samples,
+) -> std::io::Result<()> {
+    use std::io::{Read as _, Seek as _};
+    scratch.seek(std::io::SeekFrom::Start(0))?;
+    let mut r = std::io::BufReader::new(scratch);
+    let mut buf = [0u8; 32];
+    for (k, c) in coarse.iter().enumerate() {
+        r.read_exact(&mut buf)?;
+        let fine: State =
+            std::array::from_fn(|q| f64::from_le_bytes(buf[8 * q..8 * q + 8].try_into().unwrap()));
+        sink.push(&Sample::bare(k, grid.time(k), extrapolate(c, &fine, order)));
+    }
+    Ok(())
+}
+
+/// The whole study, its main run's samples dropped: for callers that only want the levels.
+pub fn study_levels(
     problem: &Problem,
     reference: &[State],
     amplitudes: &[f64; 4],
     yardstick: f64,
     spec: &SolverSpec,
-    base: &Trajectory,
     levels: u32,
 ) -> Result<Convergence, SolveError> {
-    let dt0 = spec
-        .dt_s()
-        .expect("convergence studies take fixed-step solvers");
-    let substeps = match spec {
-        SolverSpec::Engine(c) => Some(c.substeps),
-        _ => None,
-    };
-    // The finer levels are independent runs: on the current rayon pool, finest (dearest)
-    // first, collected back in level order.
-    use rayon::prelude::*;
-    let finer: Vec<(f64, Trajectory)> = (1..levels)
-        .rev()
-        .collect::<Vec<u32>>()
-        .par_iter()
-        .with_max_len(1)
-        .map(|&k| {
-            let dt = dt0 / 2f64.powi(k as i32);
-            let finer = spec.with_dt(dt).expect("fixed-step");
-            solvers::run(&finer, problem).map(|t| (dt, t))
-        })
-        .collect::<Result<Vec<_>, SolveError>>()?;
-    let mut runs: Vec<(f64, Trajectory)> = vec![(dt0, base.clone())];
-    runs.extend(finer.into_iter().rev());
-    let angle_error =
-        |states: &[State]| metrics::against(reference, states, amplitudes).angle_error();
-    let mut out: Vec<Level> = Vec::with_capacity(runs.len());
-    for (dt, t) in &runs {
-        let error = angle_error(&t.states);
-        out.push(Level {
-            dt_s: *dt,
-            substeps,
-            error,
-            order: out.last().map(|l| (l.error / error).log2()),
-            wall_s: t.cost.wall_s,
-        });
+    struct Discard;
+    impl Samples for Discard {
+        fn push(&mut self, _: &Sample) {}
     }
-    let differences: Vec<f64> = runs
-        .windows(2)
-        .map(|w| angle_difference(&w[0].1.states, &w[1].1.states))
-        .collect();
-    let self_order = (differences.len() >= 2)
-        .then(|| {
-            let n = differences.len();
-            (differences[n - 2] / differences[n - 1]).log2()
-        })
-        .filter(|p| p.is_finite());
-    let amplitude = amplitudes[0].max(amplitudes[1]);
-    let resolution = (ROUND_OFF * amplitude).max(YARDSTICK_MARGIN * yardstick);
-    let finest = out.last().expect("at least one level").error;
-    let coarsest = out[0].error;
-    let settled = differences.last().is_some_and(|&d| d <= SETTLED * finest);
-    let orders: Vec<f64> = out.iter().filter_map(|l| l.order).collect();
-    let rising = orders.len() >= 2 && orders[orders.len() - 1] > orders[orders.len() - 2] + RISING;
-    // The extrapolation, wherever the levels have a self-convergence order: also for a solver
-    // settled in dt (paper-ode: RK4 converging on its own ODE at order 4) or within the
-    // resolution, so that every study reports its extrapolated error.
-    let converging = self_order.filter(|&p| p >= 0.5);
-    let extrapolated = converging.map(|p| {
-        let order = p.round().clamp(1.0, 8.0) as u32;
-        let (coarse, fine) = (
-            &runs[runs.len() - 2].1.states,
-            &runs[runs.len() - 1].1.states,
-        );
-        let factor = 1.0 / (2f64.powi(order as i32) - 1.0);
-        let states: Vec<State> = coarse
-            .iter()
-            .zip(fine)
-            .map(|(c, f)| std::array::from_fn(|q| f[q] + (f[q] - c[q]) * factor))
-            .collect();
-        let metrics = metrics::against(reference, &states, amplitudes);
-        Extrapolated {
-            order,
-            error: metrics.angle_error(),
-            metrics,
-            states,
-        }
-    });
-    let finding = if coarsest <= resolution {
-        Finding::WithinResolution
-    } else if settled {
-        Finding::ToSomethingElse { order: None }
-    } else {
-        match (converging, &extrapolated) {
-            (Some(p), Some(e)) => {
-                let reaches = e.error <= resolution || finest <= resolution;
-                if e.error * EXPLAINED <= finest || reaches {
-                    Finding::ToExact { order: p }
-                } else if rising {
-                    Finding::PreAsymptotic
-                } else {
-                    Finding::ToSomethingElse { order: Some(p) }
-                }
-            }
-            _ => Finding::NoConvergence,
-        }
-    };
-    Ok(Convergence {
-        levels: out,
-        resolution,
-        differences,
-        self_order,
-        extrapolated,
-        finding,
-    })
+    let (_, measured) = study(
+        problem,
+        reference,
+        amplitudes,
+        spec,
+        levels,
+        &mut Discard,
+        None,
+    )?;
+    Ok(measured?.conclude(amplitudes, yardstick))
 }
 
-/// max over the samples of |a - b| in theta and phi, rad.
-fn angle_difference(a: &[State], b: &[State]) -> f64 {
-    a.iter().zip(b).fold(0.0_f64, |m, (x, y)| {
-        m.max((x[0] - y[0]).abs()).max((x[1] - y[1]).abs())
-    })
+impl Measured {
+    /// What the levels say, given the reference's measured own accuracy `yardstick` (rad) and
+    /// its response `amplitudes`.
+    pub fn conclude(self, amplitudes: &[f64; 4], yardstick: f64) -> Convergence {
+        let Measured {
+            levels: out,
+            differences,
+            self_order,
+            extrapolated,
+        } = self;
+        let amplitude = amplitudes[0].max(amplitudes[1]);
+        let resolution = (ROUND_OFF * amplitude).max(YARDSTICK_MARGIN * yardstick);
+        let finest = out.last().expect("at least one level").error;
+        let coarsest = out[0].error;
+        let settled = differences.last().is_some_and(|&d| d <= SETTLED * finest);
+        let orders: Vec<f64> = out.iter().filter_map(|l| l.order).collect();
+        let rising =
+            orders.len() >= 2 && orders[orders.len() - 1] > orders[orders.len() - 2] + RISING;
+        // The extrapolation, wherever the levels have a self-convergence order: also for a
+        // solver settled in dt (paper-ode: RK4 converging on its own ODE at order 4) or within
+        // the resolution, so that every study reports its extrapolated error.
+        let converging = self_order.filter(|&p| p >= 0.5);
+        let finding = if coarsest <= resolution {
+            Finding::WithinResolution
+        } else if settled {
+            Finding::ToSomethingElse { order: None }
+        } else {
+            match (converging, &extrapolated) {
+                (Some(p), Some(e)) => {
+                    let reaches = e.error <= resolution || finest <= resolution;
+                    if e.error * EXPLAINED <= finest || reaches {
+                        Finding::ToExact { order: p }
+                    } else if rising {
+                        Finding::PreAsymptotic
+                    } else {
+                        Finding::ToSomethingElse { order: Some(p) }
+                    }
+                }
+                _ => Finding::NoConvergence,
+            }
+        };
+        Convergence {
+            levels: out,
+            resolution,
+            differences,
+            self_order,
+            extrapolated,
+            finding,
+        }
+    }
 }

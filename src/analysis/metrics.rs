@@ -60,6 +60,34 @@ impl Serialize for ErrorMetrics {
     }
 }
 
+/// Differences from a comparand, accumulated one sample at a time per quantity: the same
+/// numbers [`against`] gives for the whole trajectories.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Accumulated {
+    max_abs: [f64; 4],
+    sum2: [f64; 4],
+}
+
+impl Accumulated {
+    /// Adds one sample: the solver's state `x` and the comparand's `y`.
+    pub fn add(&mut self, x: &State, y: &State) {
+        for q in 0..4 {
+            let d = (x[q] - y[q]).abs();
+            self.max_abs[q] = self.max_abs[q].max(d);
+            self.sum2[q] += d * d;
+        }
+    }
+
+    /// The metrics over `n` samples, relative to the comparand's `amplitudes`.
+    pub fn metrics(&self, n: usize, amplitudes: &[f64; 4]) -> ErrorMetrics {
+        ErrorMetrics(std::array::from_fn(|q| QuantityError {
+            max_abs: self.max_abs[q],
+            rms: (self.sum2[q] / n as f64).sqrt(),
+            relative: self.max_abs[q] / amplitudes[q],
+        }))
+    }
+}
+
 /// max |quantity| over `states`, per quantity: the response amplitudes relative errors use.
 pub fn amplitudes(states: &[State]) -> [f64; 4] {
     states.iter().fold([0.0; 4], |mut m, x| {

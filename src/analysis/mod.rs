@@ -8,6 +8,7 @@
 
 pub mod checks;
 pub mod convergence;
+pub mod fold;
 pub mod metrics;
 pub mod warnings;
 
@@ -17,11 +18,12 @@ use crate::error::{InputError, SolveError};
 use crate::model::State;
 use crate::periodic::{self, PeriodicOrbit};
 use crate::scenario::{Initial, Scenario};
-use crate::solvers::{self, Problem, Trajectory};
+use crate::solvers::{self, Cost, Problem, Samples, Trajectory};
 use crate::spec::{SolverId, SolverSpec};
 
 pub use checks::{CheckResult, CheckStatus};
 pub use convergence::{Convergence, Finding};
+pub use fold::{DiagnosticSummary, Fold, Row, Shown};
 pub use metrics::{ErrorMetrics, QuantityError};
 pub use warnings::Warning;
 
@@ -61,68 +63,113 @@ impl Prepared {
     }
 }
 
-/// Summaries of a trajectory's diagnostics (each `None` when the solver does not provide it).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct DiagnosticSummary {
-    /// The smallest string tension of the exact model along the trajectory, N.
-    pub min_tension_n: Option<f64>,
-    /// The first sample time with negative tension, s.
-    pub first_slack_s: Option<f64>,
-    /// max |E - E0 - W|, J.
-    pub max_abs_energy_residual_j: Option<f64>,
-    /// max ||O1 O2| - l| of the engine, m.
-    pub max_abs_drift_m: Option<f64>,
-    /// The fraction of samples at which the engine's rope carried no force.
-    pub slack_fraction: Option<f64>,
-}
-
-impl DiagnosticSummary {
-    fn of(t: &Trajectory) -> DiagnosticSummary {
-        let d = &t.diagnostics;
-        let max_abs = |v: &Option<Vec<f64>>| {
-            v.as_ref()
-                .map(|v| v.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
-        };
-        DiagnosticSummary {
-            min_tension_n: d
-                .tension
-                .as_ref()
-                .map(|v| v.iter().copied().fold(f64::INFINITY, f64::min)),
-            first_slack_s: d
-                .tension
-                .as_ref()
-                .and_then(|v| v.iter().position(|&x| x < 0.0).map(|k| t.t[k])),
-            max_abs_energy_residual_j: max_abs(&d.energy_residual),
-            max_abs_drift_m: max_abs(&d.drift),
-            slack_fraction: d
-                .slack
-                .as_ref()
-                .map(|s| s.iter().filter(|&&b| b).count() as f64 / s.len() as f64),
-        }
-    }
-}
-
-/// One solver's trajectory and what was computed from it.
+/// One solver's run: what it spent, its diagnostics' summaries and what the figures show of
+/// it. Its samples themselves went to the caller's [`Streams`] as they were made.
 #[derive(Clone, Debug)]
 pub struct SolverRun {
     pub spec: SolverSpec,
-    pub trajectory: Trajectory,
+    pub cost: Cost,
     pub diagnostics: DiagnosticSummary,
+    pub shown: Shown,
 }
 
 impl SolverRun {
     pub fn id(&self) -> SolverId {
         self.spec.id()
     }
+}
 
-    /// Runs `spec` on `problem` and summarises its diagnostics.
-    pub fn run(spec: &SolverSpec, problem: &Problem) -> Result<SolverRun, SolveError> {
-        let trajectory = solvers::run(spec, problem)?;
-        Ok(SolverRun {
-            spec: *spec,
-            diagnostics: DiagnosticSummary::of(&trajectory),
-            trajectory,
+/// The reference's run and the states every other solver is measured against.
+#[derive(Clone, Debug)]
+pub struct ReferenceRun {
+    pub run: SolverRun,
+    pub states: Vec<State>,
+    /// max |quantity| per quantity: the response amplitudes relative errors use.
+    pub amplitudes: [f64; 4],
+}
+
+impl ReferenceRun {
+    /// Runs the reference `spec` on `problem`, its samples also going to `tee`.
+    pub fn run<'a>(
+        spec: &SolverSpec,
+        problem: &'a Problem,
+        tee: Option<Box<dyn Samples + Send + 'a>>,
+    ) -> Result<ReferenceRun, SolveError> {
+        let mut fold = Fold::reference(problem.params, problem.grid.n_samples(), tee);
+        let cost = solvers::stream(spec, problem, &mut fold)?;
+        let f = fold.finish(None);
+        Ok(ReferenceRun {
+            run: SolverRun {
+                spec: *spec,
+                cost,
+                diagnostics: f.diagnostics,
+                shown: f.shown,
+            },
+            states: f.states.expect("the reference keeps its states"),
+            amplitudes: f.amplitudes,
         })
+    }
+
+    /// Runs `spec` on `problem` against this reference, its samples also going to `tee`.
+    pub fn compare<'a>(
+        &'a self,
+        spec: &SolverSpec,
+        problem: &'a Problem,
+        tee: Option<Box<dyn Samples + Send + 'a>>,
+    ) -> Result<(SolverRun, ErrorMetrics), SolveError> {
+        let mut fold = self.fold(spec, problem, tee);
+        let cost = solvers::stream(spec, problem, &mut fold)?;
+        let f = fold.finish(Some(&self.amplitudes));
+        Ok((
+            SolverRun {
+                spec: *spec,
+                cost,
+                diagnostics: f.diagnostics,
+                shown: f.shown,
+            },
+            f.error,
+        ))
+    }
+
+    fn fold<'a>(
+        &'a self,
+        spec: &SolverSpec,
+        problem: &'a Problem,
+        tee: Option<Box<dyn Samples + Send + 'a>>,
+    ) -> Fold<'a> {
+        Fold::new(
+            problem.params,
+            Some(&self.states),
+            matches!(spec, SolverSpec::Engine(_)),
+            problem.grid.n_samples(),
+            tee,
+        )
+    }
+}
+
+/// Where the samples of each solver's run go as they are made (a report's CSV files): the
+/// analysis itself keeps only what it folds. [`Nowhere`] keeps nothing.
+pub trait Streams: Sync {
+    /// A sink for the output `name` (a solver id, or `<id>.extrapolated`), or `None` when it
+    /// is not kept. Dropping the sink closes it.
+    fn open(&self, name: &str) -> Option<Box<dyn Samples + Send + '_>>;
+    /// The output `name` is incomplete (its solver failed): remove it.
+    fn discard(&self, name: &str);
+    /// A scratch file for a convergence study to spill its finest level to, or `None` when no
+    /// extrapolated trajectory is kept.
+    fn scratch(&self) -> Option<std::fs::File>;
+}
+
+/// Keeps no samples: for `check`, sweeps and tests.
+pub struct Nowhere;
+
+impl Streams for Nowhere {
+    fn open(&self, _: &str) -> Option<Box<dyn Samples + Send + '_>> {
+        None
+    }
+    fn discard(&self, _: &str) {}
+    fn scratch(&self) -> Option<std::fs::File> {
+        None
     }
 }
 
@@ -172,7 +219,7 @@ pub struct Analysis {
     /// The state every numerical solver started from.
     pub initial: State,
     pub orbit: Option<PeriodicOrbit>,
-    /// The yardstick.
+    /// The yardstick (its states are not kept past the analysis).
     pub reference: SolverRun,
     /// The reference's max |quantity|, per quantity: the response amplitudes.
     pub amplitudes: [f64; 4],
@@ -259,13 +306,82 @@ fn select(
         .collect())
 }
 
+/// Keeps every output's samples in memory, each as a [`Trajectory`]: for a library user (or a
+/// test) who wants whole trajectories of a run short enough to hold.
+#[derive(Default)]
+pub struct Collect {
+    kept: std::sync::Mutex<std::collections::BTreeMap<String, Trajectory>>,
+}
+
+impl Collect {
+    /// The samples of output `name` (a solver id, or `<id>.extrapolated`), if it was kept.
+    pub fn trajectory(&self, name: &str) -> Option<Trajectory> {
+        let kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        kept.get(name).cloned()
+    }
+}
+
+struct Collecting<'a> {
+    into: &'a Collect,
+    name: String,
+    trajectory: Trajectory,
+}
+
+impl Samples for Collecting<'_> {
+    fn push(&mut self, s: &solvers::Sample) {
+        self.trajectory.push(s);
+    }
+}
+
+impl Drop for Collecting<'_> {
+    fn drop(&mut self) {
+        let mut kept = self.into.kept.lock().unwrap_or_else(|e| e.into_inner());
+        kept.insert(
+            std::mem::take(&mut self.name),
+            std::mem::take(&mut self.trajectory),
+        );
+    }
+}
+
+impl Streams for Collect {
+    fn open(&self, name: &str) -> Option<Box<dyn Samples + Send + '_>> {
+        Some(Box::new(Collecting {
+            into: self,
+            name: name.to_string(),
+            trajectory: Trajectory::default(),
+        }))
+    }
+    fn discard(&self, name: &str) {
+        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        kept.remove(name);
+    }
+    /// An anonymous file in the system's temporary folder.
+    fn scratch(&self) -> Option<std::fs::File> {
+        tempfile::tempfile().ok()
+    }
+}
+
+/// One solver's task in [`execute`]: its run, and with `[convergence]` its study.
+struct TaskResult {
+    run: SolverRun,
+    error: ErrorMetrics,
+    companion: Option<ErrorMetrics>,
+    study: Option<Result<convergence::Measured, SolveError>>,
+}
+
 /// Runs every selected solver and analyses the results; `on_solver` is called with each id
-/// before it starts. After the reference, the solvers and then their convergence studies run
-/// in parallel on the current rayon pool (the caller sets its size; `--jobs`): each is a
-/// pure function of the scenario, so the results are the same bytes as a sequential run.
+/// before it starts, and each solver's samples go to `streams` as they are made. After the
+/// reference, the solvers (each with its convergence study) run in parallel on the current
+/// rayon pool (the caller sets its size; `--jobs`): each is a pure function of the scenario,
+/// so the results are the same bytes as a sequential run.
+///
+/// Memory does not grow with the number of samples beyond the reference's states (32 bytes a
+/// sample) and, per study in progress, one level's (see [`convergence::study`]): every other
+/// solver is folded as it runs.
 pub fn execute(
     prepared: Prepared,
     on_solver: &(dyn Fn(SolverId) + Sync),
+    streams: &dyn Streams,
 ) -> Result<Analysis, SolveError> {
     use rayon::prelude::*;
     let problem = prepared.problem();
@@ -275,114 +391,138 @@ pub fn execute(
         .expect("the reference always runs (prepare puts it first)");
     // Without the reference nothing can be compared: its failure is the scenario's.
     on_solver(reference_spec.id());
-    let reference = SolverRun::run(reference_spec, &problem)?;
-    let mut failed = Vec::new();
-    let mut runs = Vec::with_capacity(others.len());
-    let amplitudes = metrics::amplitudes(&reference.trajectory.states);
+    let reference = ReferenceRun::run(
+        reference_spec,
+        &problem,
+        streams.open(reference_spec.id().as_str()),
+    )
+    .inspect_err(|_| streams.discard(reference_spec.id().as_str()))?;
+    let amplitudes = reference.amplitudes;
     let levels = prepared.scenario.convergence_levels;
+    let printed = others
+        .iter()
+        .find(|s| s.id() == SolverId::SeriesPrinted)
+        .and_then(|s| match s {
+            SolverSpec::Series(spec) => Some(*spec),
+            _ => None,
+        });
+    let sc = &prepared.scenario;
+    let task = |spec: &SolverSpec| -> Result<TaskResult, SolveError> {
+        let id = spec.id();
+        on_solver(id);
+        let mut fold = reference.fold(spec, &problem, streams.open(id.as_str()));
+        if let (SolverId::PaperOde, Some(printed)) = (id, printed) {
+            fold = fold.with_companion(fold::Companion {
+                harmonics: crate::series::harmonics(printed, &sc.params, &sc.groups),
+                omega: sc.params.omega,
+            });
+        }
+        let (cost, study) = match (levels, spec.dt_s()) {
+            (Some(levels), Some(_)) => {
+                on_solver(id);
+                let name = format!("{id}.extrapolated");
+                let open = || streams.open(&name);
+                let extrapolation = streams.scratch().map(|scratch| convergence::Extrapolation {
+                    scratch,
+                    open: &open,
+                });
+                let (cost, study) = convergence::study(
+                    &problem,
+                    &reference.states,
+                    &amplitudes,
+                    spec,
+                    levels,
+                    &mut fold,
+                    extrapolation,
+                )?;
+                (cost, Some(study))
+            }
+            _ => (solvers::stream(spec, &problem, &mut fold)?, None),
+        };
+        let f = fold.finish(Some(&amplitudes));
+        Ok(TaskResult {
+            run: SolverRun {
+                spec: *spec,
+                cost,
+                diagnostics: f.diagnostics,
+                shown: f.shown,
+            },
+            error: f.error,
+            companion: f.companion,
+            study,
+        })
+    };
+    // Dearest first, so that the longest does not start last: a study costs about 7 runs, an
+    // engine step far more than an RK4 step. Scheduling order does not change any result.
+    let mut order: Vec<usize> = (0..others.len()).collect();
+    let dearness = |s: &SolverSpec| {
+        let studied = levels.is_some() && s.dt_s().is_some();
+        let engine = matches!(s, SolverSpec::Engine(_));
+        (studied, engine, s.dt_s().map_or(0.0, |dt| 1.0 / dt))
+    };
+    order.sort_by(|&a, &b| {
+        let (x, y) = (dearness(&others[a]), dearness(&others[b]));
+        (y.0, y.1).cmp(&(x.0, x.1)).then(y.2.total_cmp(&x.2))
+    });
     // The yardstick (the reference against itself at tighter tolerances) needs only the
     // reference: it runs beside the other solvers.
     let (yardstick, results) = rayon::join(
         || match levels {
             Some(_) => {
-                convergence::yardstick(&problem, &reference.spec, &reference.trajectory.states)
-                    .map(Some)
+                convergence::yardstick(&problem, reference_spec, &reference.states).map(Some)
             }
             None => Ok(None),
         },
         || {
-            // In registry order, whatever order they finish in.
-            others
+            let mut done: Vec<(usize, Result<TaskResult, SolveError>)> = order
                 .par_iter()
                 .with_max_len(1)
-                .map(|spec| {
-                    on_solver(spec.id());
-                    (spec.id(), SolverRun::run(spec, &problem))
-                })
-                .collect::<Vec<(SolverId, Result<SolverRun, SolveError>)>>()
+                .map(|&i| (i, task(&others[i])))
+                .collect();
+            // In registry order, whatever order they finish in.
+            done.sort_by_key(|(i, _)| *i);
+            done
         },
     );
     let yardstick = yardstick?;
-    for (id, result) in results {
+    let mut failed = Vec::new();
+    let mut compared: Vec<Compared> = Vec::with_capacity(others.len());
+    let mut paper_ode_vs_printed = None;
+    for (i, result) in results {
+        let id = others[i].id();
         match result {
-            Ok(run) => runs.push(run),
-            Err(e) => failed.push(SolverFailure::of(e, id)),
-        }
-    }
-    // The studies, dearest first (a study costs about 6x its base run at 3 levels), so that
-    // the longest does not start last; each result goes back to its solver. Scheduling
-    // order does not change any result.
-    let mut order: Vec<usize> = (0..runs.len()).collect();
-    order.sort_by(|&a, &b| {
-        runs[b]
-            .trajectory
-            .cost
-            .wall_s
-            .total_cmp(&runs[a].trajectory.cost.wall_s)
-    });
-    let mut studied: Vec<(usize, Option<Result<Convergence, SolveError>>)> = order
-        .par_iter()
-        .with_max_len(1)
-        .map(|&i| {
-            let run = &runs[i];
-            let study = match (levels, run.spec.dt_s()) {
-                (Some(levels), Some(_)) => {
-                    on_solver(run.id());
-                    Some(convergence::study(
-                        &problem,
-                        &reference.trajectory.states,
-                        &amplitudes,
-                        yardstick.unwrap_or(0.0),
-                        &run.spec,
-                        &run.trajectory,
-                        levels,
-                    ))
+            Ok(r) => {
+                let convergence = match r.study {
+                    Some(Ok(m)) => Some(m.conclude(&amplitudes, yardstick.unwrap_or(0.0))),
+                    // The run itself holds; only its refinement failed: keep the run.
+                    Some(Err(e)) => {
+                        streams.discard(&format!("{id}.extrapolated"));
+                        let mut f = SolverFailure::of(e, id);
+                        f.message = format!("its convergence study failed: {}", f.message);
+                        failed.push(f);
+                        None
+                    }
+                    None => None,
+                };
+                if id == SolverId::PaperOde {
+                    paper_ode_vs_printed = r.companion;
                 }
-                _ => None,
-            };
-            (i, study)
-        })
-        .collect();
-    studied.sort_by_key(|(i, _)| *i);
-    let studies: Vec<Option<Result<Convergence, SolveError>>> =
-        studied.into_iter().map(|(_, s)| s).collect();
-    let mut compared: Vec<Compared> = Vec::with_capacity(runs.len());
-    for (run, study) in runs.into_iter().zip(studies) {
-        let convergence = match study {
-            Some(Ok(study)) => Some(study),
-            // The run itself holds; only its refinement failed: keep the run.
-            Some(Err(e)) => {
-                let mut f = SolverFailure::of(e, run.id());
-                f.message = format!("its convergence study failed: {}", f.message);
-                failed.push(f);
-                None
+                compared.push(Compared {
+                    run: r.run,
+                    error: r.error,
+                    convergence,
+                });
             }
-            None => None,
-        };
-        compared.push(Compared {
-            error: metrics::against(
-                &reference.trajectory.states,
-                &run.trajectory.states,
-                &amplitudes,
-            ),
-            convergence,
-            run,
-        });
+            Err(e) => {
+                streams.discard(id.as_str());
+                streams.discard(&format!("{id}.extrapolated"));
+                failed.push(SolverFailure::of(e, id));
+            }
+        }
     }
     let errors: Vec<(SolverId, ErrorMetrics)> =
         compared.iter().map(|c| (c.run.id(), c.error)).collect();
-    let states = |id| {
-        compared
-            .iter()
-            .find(|c| c.run.id() == id)
-            .map(|c| &c.run.trajectory.states)
-    };
-    let paper_ode_vs_printed = match (states(SolverId::PaperOde), states(SolverId::SeriesPrinted)) {
-        (Some(ode), Some(series)) => {
-            Some(metrics::against(series, ode, &metrics::amplitudes(series)))
-        }
-        _ => None,
-    };
+    let reference = reference.run;
     let mut all_warnings = prepared.warnings.clone();
     all_warnings.extend(
         std::iter::once(&reference)

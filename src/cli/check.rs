@@ -58,8 +58,8 @@ pub(super) fn check_command(
             progress.suspend(|| eprintln!("warning: {name}: no [check] table; nothing to check"));
             continue;
         }
-        analyses
-            .push(pool.install(|| analysis::execute(p, &|id| progress.start(&name, id.as_str())))?);
+        let start = |id: SolverId| progress.start(&name, id.as_str());
+        analyses.push(pool.install(|| analysis::execute(p, &start, &analysis::Nowhere))?);
     }
     progress.finish();
     let per_scenario: Vec<(&str, &[CheckResult])> = analyses

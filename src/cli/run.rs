@@ -1,10 +1,15 @@
 //! `solidpend run`: run every scenario's solvers, write its folder, print a summary table.
 
+use std::io::BufWriter;
 use std::path::PathBuf;
+use std::sync::Mutex;
 
 use serde_json::json;
 
-use solidpend::analysis::{self, Prepared};
+use solidpend::analysis::{self, Prepared, Streams};
+use solidpend::error::OutputError;
+use solidpend::render::csv::Csv;
+use solidpend::solvers::{Sample, Samples};
 use solidpend::spec::SolverId;
 use solidpend::{output, render};
 
@@ -45,8 +50,22 @@ pub(super) fn run_command(
     let mut reports = Vec::new();
     for p in prepared {
         let name = p.scenario.name.clone();
-        let a = pool.install(|| analysis::execute(p, &|id| progress.start(&name, id.as_str())))?;
-        let dir = output::write_scenario(out, &name, &render::scenario_files(&a, &invocation))?;
+        // The CSVs are written into the staging folder as the solvers run; the rest after.
+        let staging = output::Staging::begin(out, &name)?;
+        let streams = Folder {
+            staging: &staging,
+            error: Mutex::new(None),
+        };
+        let start = |id: SolverId| progress.start(&name, id.as_str());
+        let a = pool.install(|| analysis::execute(p, &start, &streams))?;
+        if let Some(e) = streams
+            .error
+            .into_inner()
+            .unwrap_or_else(|e| e.into_inner())
+        {
+            return Err(e.into());
+        }
+        let dir = staging.commit(&render::scenario_files(&a, &invocation))?;
         progress.suspend(|| {
             for w in &a.warnings {
                 eprintln!("warning: {name}: {}", w.message);
@@ -88,4 +107,73 @@ pub(super) fn run_command(
         return Err(CliError::SolversFailed(failed));
     }
     Ok(())
+}
+
+/// The analysis' samples streamed as CSV files into a staging folder; the first write error
+/// is kept (and the run fails with it once the solvers are done).
+struct Folder<'a> {
+    staging: &'a output::Staging,
+    error: Mutex<Option<OutputError>>,
+}
+
+impl Folder<'_> {
+    fn keep(&self, e: OutputError) {
+        let mut slot = self.error.lock().unwrap_or_else(|e| e.into_inner());
+        slot.get_or_insert(e);
+    }
+}
+
+impl Streams for Folder<'_> {
+    fn open(&self, name: &str) -> Option<Box<dyn Samples + Send + '_>> {
+        let file = format!("{name}.csv");
+        match self.staging.create(&file) {
+            Ok(f) => Some(Box::new(CsvFile {
+                csv: Some(Csv::new(BufWriter::with_capacity(1 << 16, f))),
+                file,
+                folder: self,
+            })),
+            Err(e) => {
+                self.keep(e);
+                None
+            }
+        }
+    }
+
+    fn discard(&self, name: &str) {
+        self.staging.remove(&format!("{name}.csv"));
+    }
+
+    fn scratch(&self) -> Option<std::fs::File> {
+        self.staging.scratch().map_err(|e| self.keep(e)).ok()
+    }
+}
+
+/// One CSV file being written; closed (flushed, its error kept) when dropped.
+struct CsvFile<'a> {
+    csv: Option<Csv<BufWriter<std::fs::File>>>,
+    file: String,
+    folder: &'a Folder<'a>,
+}
+
+impl Samples for CsvFile<'_> {
+    fn push(&mut self, s: &Sample) {
+        if let Some(csv) = self.csv.as_mut() {
+            csv.push(s);
+        }
+    }
+}
+
+impl Drop for CsvFile<'_> {
+    fn drop(&mut self) {
+        let Some(csv) = self.csv.take() else { return };
+        if let Err(source) = csv
+            .finish()
+            .and_then(|w| w.into_inner().map_err(|e| e.into_error()))
+        {
+            self.folder.keep(OutputError {
+                path: self.file.clone(),
+                source,
+            });
+        }
+    }
 }

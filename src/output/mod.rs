@@ -105,64 +105,111 @@ fn exchange(staging: &Path, target: &Path) -> std::io::Result<bool> {
     }
 }
 
-/// Writes `files` as the folder `out_dir/name`, replacing any previous one atomically.
-///
-/// The files are written into a staging folder created exclusively under a random name (no
-/// entry planted there is followed), which then takes the old folder's place in one
-/// `RENAME_EXCHANGE`; the old folder, now at the staging name, is removed. Concurrent writers
-/// of one folder are serialised by a lock on `out_dir`, and staging folders left by killed runs are
-/// removed. A failed write leaves the previous folder as it was.
+/// Writes `files` as the folder `out_dir/name`, replacing any previous one atomically: a
+/// [`Staging`] folder committed at once.
 pub fn write_scenario(
     out_dir: &Path,
     name: &str,
     files: &[(String, Vec<u8>)],
 ) -> Result<PathBuf, OutputError> {
-    fs::create_dir_all(out_dir).map_err(err(out_dir))?;
-    let target = out_dir.join(name);
-    let _lock = FolderLock::acquire(out_dir)?;
-    clean_stale(out_dir, name);
-    let staging = tempfile::Builder::new()
-        .prefix(&format!(".{name}.partial-{}-", std::process::id()))
-        .tempdir_in(out_dir)
-        .map_err(err(out_dir))?;
-    for (file, bytes) in files {
-        let path = staging.path().join(file);
-        create_new(&path)
-            .and_then(|mut f| f.write_all(bytes))
-            .map_err(err(&path))?;
+    Staging::begin(out_dir, name)?.commit(files)
+}
+
+/// A scenario's folder while it is written: a staging folder created exclusively under a
+/// random name beside `out_dir/name` (no entry planted there is followed), into which files
+/// are streamed as they are computed ([`Staging::create`]) and which [`Staging::commit`]
+/// swaps in for the old folder in one `RENAME_EXCHANGE`. Dropped uncommitted (an error, a
+/// failed run), it is removed and the old folder stays as it was; a killed process's staging
+/// folder is removed by the next writer.
+pub struct Staging {
+    dir: tempfile::TempDir,
+    out_dir: PathBuf,
+    name: String,
+}
+
+impl Staging {
+    /// Creates the staging folder for `out_dir/name` (and `out_dir`, if need be).
+    pub fn begin(out_dir: &Path, name: &str) -> Result<Staging, OutputError> {
+        fs::create_dir_all(out_dir).map_err(err(out_dir))?;
+        let dir = tempfile::Builder::new()
+            .prefix(&format!(".{name}.partial-{}-", std::process::id()))
+            .tempdir_in(out_dir)
+            .map_err(err(out_dir))?;
+        Ok(Staging {
+            dir,
+            out_dir: out_dir.to_path_buf(),
+            name: name.to_string(),
+        })
     }
-    match fs::symlink_metadata(&target) {
-        Ok(meta) if meta.is_dir() => {
-            if exchange(staging.path(), &target).map_err(err(&target))? {
-                // The old folder is at the staging path now; dropping `staging` removes it.
-                drop(staging);
-            } else {
-                // No atomic exchange here: move the old folder aside, then the new one in.
-                let retired = tempfile::Builder::new()
-                    .prefix(&format!(".{name}.partial-{}-", std::process::id()))
-                    .tempdir_in(out_dir)
-                    .map_err(err(out_dir))?;
-                let aside = retired.path().join("old");
-                fs::rename(&target, &aside).map_err(err(&target))?;
-                if let Err(e) = fs::rename(staging.path(), &target) {
-                    let _ = fs::rename(&aside, &target);
-                    return Err(err(&target)(e));
+
+    /// Creates `file` in the staging folder, failing if anything is already there.
+    pub fn create(&self, file: &str) -> Result<fs::File, OutputError> {
+        let path = self.dir.path().join(file);
+        create_new(&path).map_err(err(&path))
+    }
+
+    /// Removes `file` from the staging folder, if it is there (an output left incomplete).
+    pub fn remove(&self, file: &str) {
+        let _ = fs::remove_file(self.dir.path().join(file));
+    }
+
+    /// An anonymous scratch file on the staging folder's file system, gone when closed.
+    pub fn scratch(&self) -> Result<fs::File, OutputError> {
+        tempfile::tempfile_in(self.dir.path()).map_err(err(self.dir.path()))
+    }
+
+    /// Writes `files` beside the streamed ones and swaps the folder in for the old one; the
+    /// old folder is removed. Concurrent writers of one folder are serialised by a lock on
+    /// `out_dir`, and staging folders left by killed runs are removed.
+    pub fn commit(self, files: &[(String, Vec<u8>)]) -> Result<PathBuf, OutputError> {
+        let Staging {
+            dir: staging,
+            out_dir,
+            name,
+        } = self;
+        for (file, bytes) in files {
+            let path = staging.path().join(file);
+            create_new(&path)
+                .and_then(|mut f| f.write_all(bytes))
+                .map_err(err(&path))?;
+        }
+        let out_dir = out_dir.as_path();
+        let target = out_dir.join(&name);
+        let _lock = FolderLock::acquire(out_dir)?;
+        clean_stale(out_dir, &name);
+        match fs::symlink_metadata(&target) {
+            Ok(meta) if meta.is_dir() => {
+                if exchange(staging.path(), &target).map_err(err(&target))? {
+                    // The old folder is at the staging path now; dropping `staging` removes it.
+                    drop(staging);
+                } else {
+                    // No atomic exchange here: move the old folder aside, then the new one in.
+                    let retired = tempfile::Builder::new()
+                        .prefix(&format!(".{name}.partial-{}-", std::process::id()))
+                        .tempdir_in(out_dir)
+                        .map_err(err(out_dir))?;
+                    let aside = retired.path().join("old");
+                    fs::rename(&target, &aside).map_err(err(&target))?;
+                    if let Err(e) = fs::rename(staging.path(), &target) {
+                        let _ = fs::rename(&aside, &target);
+                        return Err(err(&target)(e));
+                    }
+                    let _ = staging.keep();
                 }
+            }
+            Ok(_) => {
+                return Err(err(&target)(std::io::Error::new(
+                    std::io::ErrorKind::AlreadyExists,
+                    "exists and is not a folder; move it aside or use another --out",
+                )));
+            }
+            Err(_) => {
+                fs::rename(staging.path(), &target).map_err(err(&target))?;
                 let _ = staging.keep();
             }
         }
-        Ok(_) => {
-            return Err(err(&target)(std::io::Error::new(
-                std::io::ErrorKind::AlreadyExists,
-                "exists and is not a folder; move it aside or use another --out",
-            )));
-        }
-        Err(_) => {
-            fs::rename(staging.path(), &target).map_err(err(&target))?;
-            let _ = staging.keep();
-        }
+        Ok(target)
     }
-    Ok(target)
 }
 
 /// Creates `path`, failing if anything (a file, a symlink) is already there.

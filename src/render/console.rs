@@ -57,7 +57,7 @@ pub fn run_text(a: &Analysis, dir: &Path) -> String {
         "phi_dot",
     ]);
     for r in a.runs() {
-        let c = r.trajectory.cost;
+        let c = r.cost;
         let mut row: Vec<Cell> = vec![
             r.id().as_str().into(),
             format!("{:.3}", c.wall_s).into(),

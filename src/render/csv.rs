@@ -1,49 +1,110 @@
-//! A trajectory as CSV: `t,theta,phi,theta_dot,phi_dot` (s, rad, rad, rad/s, rad/s) then the
-//! solver's diagnostics (`tension` N, `energy_residual` J, `drift` m, `slack` 0/1, whichever it
-//! provides). Numbers are written in ryu's shortest round-trip form
+//! Samples as CSV, written as they arrive: `t,theta,phi,theta_dot,phi_dot` (s, rad, rad,
+//! rad/s, rad/s) then the solver's diagnostics (`tension` N, `energy_residual` J, `drift` m,
+//! `slack` 0/1, whichever it provides). Numbers are written in ryu's shortest round-trip form
 //! (`0.05`, `2.0914661524395018e-16`), so each parses back to the same f64.
 
-use crate::model::State;
-use crate::solvers::Trajectory;
+use std::io::Write;
+
+use crate::solvers::{Sample, Samples, Trajectory};
 use crate::spec::Quantity;
 
-/// The CSV bytes of `trajectory`.
-pub fn render(trajectory: &Trajectory) -> Vec<u8> {
-    table(
-        &trajectory.t,
-        &trajectory.states,
-        &trajectory.diagnostics.columns(),
-    )
+/// A [`Samples`] sink writing one CSV row per sample into `W`; the header (which diagnostic
+/// columns) follows the first sample. The first write error stops the writing and is kept for
+/// [`Csv::finish`].
+pub struct Csv<W: Write> {
+    out: W,
+    started: bool,
+    line: Vec<u8>,
+    error: Option<std::io::Error>,
 }
 
-/// The CSV bytes of bare states at times `t` (an extrapolated trajectory has no diagnostics).
-pub fn states(t: &[f64], states: &[State]) -> Vec<u8> {
-    table(t, states, &[])
-}
-
-fn table(
-    t: &[f64],
-    states: &[State],
-    columns: &[(&'static str, &'static str, Vec<f64>)],
-) -> Vec<u8> {
-    let mut w = ::csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["t"];
-    header.extend(Quantity::ALL.map(Quantity::name));
-    header.extend(columns.iter().map(|c| c.0));
-    w.write_record(&header)
-        .expect("writing to memory cannot fail");
-    let mut row: Vec<String> = Vec::with_capacity(header.len());
-    for (k, (t, x)) in t.iter().zip(states).enumerate() {
-        row.clear();
-        row.push(number(*t));
-        row.extend(x.iter().map(|&v| number(v)));
-        row.extend(columns.iter().map(|c| number(c.2[k])));
-        w.write_record(&row).expect("writing to memory cannot fail");
+impl<W: Write> Csv<W> {
+    pub fn new(out: W) -> Csv<W> {
+        Csv {
+            out,
+            started: false,
+            line: Vec::with_capacity(256),
+            error: None,
+        }
     }
-    w.into_inner().expect("flushing to memory cannot fail")
+
+    /// Flushes and hands back the writer, or the first error.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.out.flush()?;
+        Ok(self.out)
+    }
+
+    fn write(&mut self, s: &Sample) -> std::io::Result<()> {
+        let line = &mut self.line;
+        line.clear();
+        if !self.started {
+            self.started = true;
+            line.extend_from_slice(b"t");
+            for q in Quantity::ALL {
+                line.push(b',');
+                line.extend_from_slice(q.name().as_bytes());
+            }
+            for (name, present) in [
+                ("tension", s.tension.is_some()),
+                ("energy_residual", s.energy_residual.is_some()),
+                ("drift", s.drift.is_some()),
+                ("slack", s.slack.is_some()),
+            ] {
+                if present {
+                    line.push(b',');
+                    line.extend_from_slice(name.as_bytes());
+                }
+            }
+            line.push(b'\n');
+        }
+        let mut buf = ryu::Buffer::new();
+        line.extend_from_slice(buf.format(s.t).as_bytes());
+        let slack = s.slack.map(|b| f64::from(u8::from(b)));
+        for v in s
+            .state
+            .iter()
+            .copied()
+            .chain(s.tension)
+            .chain(s.energy_residual)
+            .chain(s.drift)
+            .chain(slack)
+        {
+            line.push(b',');
+            line.extend_from_slice(buf.format(v).as_bytes());
+        }
+        line.push(b'\n');
+        self.out.write_all(line)
+    }
 }
 
-/// The shortest decimal that parses back to `v` exactly.
-fn number(v: f64) -> String {
-    ryu::Buffer::new().format(v).to_string()
+impl<W: Write> Samples for Csv<W> {
+    fn push(&mut self, s: &Sample) {
+        if self.error.is_none()
+            && let Err(e) = self.write(s)
+        {
+            self.error = Some(e);
+        }
+    }
+}
+
+/// The CSV bytes of a whole `trajectory`.
+pub fn render(trajectory: &Trajectory) -> Vec<u8> {
+    let mut csv = Csv::new(Vec::new());
+    let d = &trajectory.diagnostics;
+    for (k, (&t, &state)) in trajectory.t.iter().zip(&trajectory.states).enumerate() {
+        let at = |c: &Option<Vec<f64>>| c.as_ref().map(|v| v[k]);
+        csv.push(&Sample {
+            k,
+            t,
+            state,
+            tension: at(&d.tension),
+            energy_residual: at(&d.energy_residual),
+            drift: at(&d.drift),
+            slack: d.slack.as_ref().map(|v| v[k]),
+        });
+    }
+    csv.finish().expect("writing to memory cannot fail")
 }

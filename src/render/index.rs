@@ -135,23 +135,22 @@ fn overlay(rods: &[&Analysis], phase: bool) -> String {
             for (i, a) in rods.iter().enumerate() {
                 let w = a.scenario.params.omega;
                 let colour = style::plain(i + 1).rgb;
-                let mut runs = vec![(&a.reference.trajectory, "physics", None)];
+                let mut runs = vec![(&a.reference.shown, "physics", None)];
                 if let Some(c) = a.find(SolverId::PaperOde) {
-                    runs.push((&c.run.trajectory, "paper's ODE", Some("8 4")));
+                    runs.push((&c.run.shown, "paper's ODE", Some("8 4")));
                 }
                 for (t, what, dash) in runs {
                     let j = q.index();
                     curves.push(Curve {
                         name: format!("h = {} m, {what}", a.scenario.params.h),
                         points: t
-                            .t
+                            .rows
                             .iter()
-                            .zip(&t.states)
-                            .map(|(&tt, x)| {
+                            .map(|r| {
                                 if phase {
-                                    (x[j], x[j + 2])
+                                    (r.state[j], r.state[j + 2])
                                 } else {
-                                    (w * tt, x[j])
+                                    (w * r.t, r.state[j])
                                 }
                             })
                             .collect(),

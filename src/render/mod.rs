@@ -56,23 +56,32 @@ pub fn utc(secs: u64) -> String {
     )
 }
 
-/// The files of one scenario's output folder, name and contents.
+/// The CSV files of one scenario's output folder, which the caller wrote as the solvers ran
+/// (through [`csv::Csv`]): each run's, then each convergence study's extrapolation.
+pub fn csv_names(analysis: &Analysis) -> Vec<String> {
+    let mut names: Vec<String> = analysis.runs().map(|r| format!("{}.csv", r.id())).collect();
+    names.extend(
+        analysis
+            .compared
+            .iter()
+            .filter(|c| {
+                c.convergence
+                    .as_ref()
+                    .is_some_and(|s| s.extrapolated.is_some())
+            })
+            .map(|c| format!("{}.extrapolated.csv", c.run.id())),
+    );
+    names
+}
+
+/// The other files of one scenario's output folder, name and contents.
 pub fn scenario_files(analysis: &Analysis, invocation: &Invocation) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = analysis
-        .runs()
-        .map(|r| (format!("{}.csv", r.id()), csv::render(&r.trajectory)))
-        .collect();
-    for c in &analysis.compared {
-        if let Some(e) = c.convergence.as_ref().and_then(|s| s.extrapolated.as_ref()) {
-            files.push((
-                format!("{}.extrapolated.csv", c.run.id()),
-                csv::states(&analysis.reference.trajectory.t, &e.states),
-            ));
-        }
-    }
-    files.push(("summary.json".into(), summary::render(analysis)));
-    files.push((RUN_FILE.into(), summary::run(analysis, invocation)));
-    let data: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+    let mut files: Vec<(String, Vec<u8>)> = vec![
+        ("summary.json".into(), summary::render(analysis)),
+        (RUN_FILE.into(), summary::run(analysis, invocation)),
+    ];
+    let mut data = csv_names(analysis);
+    data.extend(files.iter().map(|(n, _)| n.clone()));
     files.extend(report::render(analysis, &data));
     files
 }

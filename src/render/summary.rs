@@ -85,8 +85,8 @@ fn summary(a: &Analysis) -> Summary<'_> {
         .map(|r| SolverOut {
             id: r.id(),
             config: &r.spec,
-            steps: r.trajectory.cost.steps,
-            rhs_evals: r.trajectory.cost.rhs_evals,
+            steps: r.cost.steps,
+            rhs_evals: r.cost.rhs_evals,
             diagnostics: &r.diagnostics,
             error_vs_reference: a.find(r.id()).map(|c| &c.error),
             convergence: a.find(r.id()).and_then(|c| c.convergence.as_ref()),
@@ -138,7 +138,7 @@ pub fn run_value(a: &Analysis, invocation: &Invocation) -> serde_json::Value {
         .runs()
         .map(|r| Row {
             id: r.id(),
-            wall_s: r.trajectory.cost.wall_s,
+            wall_s: r.cost.wall_s,
             levels_wall_s: a
                 .find(r.id())
                 .and_then(|c| c.convergence.as_ref())

@@ -158,7 +158,7 @@ pub fn errors(a: &Analysis) -> Table {
 pub fn cost(a: &Analysis) -> Table {
     let mut t = Table::new(&["solver", "steps", "rhs evaluations"]);
     for r in a.runs() {
-        let c = r.trajectory.cost;
+        let c = r.cost;
         t.row(vec![
             r.id().as_str().into(),
             c.steps.to_string().into(),

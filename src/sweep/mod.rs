@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::{self, SolverRun, metrics};
+use crate::analysis::{self, ReferenceRun};
 use crate::error::InputError;
 use crate::model::Groups;
 use crate::spec::{SolverId, SolverSpec};
@@ -235,21 +235,21 @@ pub fn evaluate(sweep: &Sweep, point: &Point) -> Outcome {
     };
     let problem = prepared.problem();
     let reference_spec = prepared.specs[0];
-    let reference = match SolverRun::run(&reference_spec, &problem) {
+    let reference = match ReferenceRun::run(&reference_spec, &problem, None) {
         Ok(r) => r,
         Err(e) => return all(Status::Failed, &format!("the reference failed: {e}")),
     };
     let mut timings = vec![Timing {
         point: point.index,
         solver: SolverId::Reference,
-        wall_s: reference.trajectory.cost.wall_s,
+        wall_s: reference.run.cost.wall_s,
     }];
     // A slack string: the taut-string model itself does not hold, so no comparison does.
-    let slack = reference.diagnostics.first_slack_s.map(|t| {
+    let slack = reference.run.diagnostics.first_slack_s.map(|t| {
         format!(
             "the string goes slack at t = {t} s (the exact model's tension {:.3e} N < 0): the \
              taut-string model does not hold here",
-            reference.diagnostics.min_tension_n.unwrap_or(f64::NAN)
+            reference.run.diagnostics.min_tension_n.unwrap_or(f64::NAN)
         )
     });
     let base_status = if slack.is_some() {
@@ -257,12 +257,11 @@ pub fn evaluate(sweep: &Sweep, point: &Point) -> Outcome {
     } else {
         Status::Ok
     };
-    let amplitudes = metrics::amplitudes(&reference.trajectory.states);
     let mut rows = vec![row(
         SolverId::Reference,
         base_status,
         None,
-        Some(reference.trajectory.cost.steps),
+        Some(reference.run.cost.steps),
         slack.clone().unwrap_or_default(),
     )];
     for &id in &sweep.solvers {
@@ -275,18 +274,13 @@ pub fn evaluate(sweep: &Sweep, point: &Point) -> Outcome {
             .iter()
             .find(|s| s.id() == id)
             .expect("prepare selected every unrefused solver");
-        match SolverRun::run(spec, &problem) {
-            Ok(run) => {
-                let e = metrics::against(
-                    &reference.trajectory.states,
-                    &run.trajectory.states,
-                    &amplitudes,
-                );
+        match reference.compare(spec, &problem, None) {
+            Ok((run, e)) => {
                 let q = |i: usize| e.0[i];
                 timings.push(Timing {
                     point: point.index,
                     solver: id,
-                    wall_s: run.trajectory.cost.wall_s,
+                    wall_s: run.cost.wall_s,
                 });
                 rows.push(row(
                     id,
@@ -296,7 +290,7 @@ pub fn evaluate(sweep: &Sweep, point: &Point) -> Outcome {
                         relative: [q(0).relative, q(1).relative],
                         rms: [q(0).rms, q(1).rms],
                     }),
-                    Some(run.trajectory.cost.steps),
+                    Some(run.cost.steps),
                     slack.clone().unwrap_or_default(),
                 ));
             }

@@ -64,8 +64,9 @@ fn run_writes_csv_that_reads_back_exactly_and_a_consistent_summary() {
 
     // The same scenario through the library gives the same numbers bit for bit.
     let prepared = analysis::prepare(shipped("plate-shape"), None).unwrap();
-    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
-    let rk4 = &outcome.compared[0].run.trajectory;
+    let kept = analysis::Collect::default();
+    analysis::execute(prepared, &|_| {}, &kept).unwrap();
+    let rk4 = kept.trajectory("rk4").unwrap();
     for (row, x) in rows.iter().zip(&rk4.states) {
         assert_eq!(&row[1..5], x.as_slice());
     }

@@ -76,8 +76,9 @@ fn rk4_conserves_energy_with_a_fixed_anchor() {
             dt_s: 1e-3
         }
     );
-    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
-    let rk4 = &outcome.compared[0].run.trajectory;
+    let kept = analysis::Collect::default();
+    analysis::execute(prepared, &|_| {}, &kept).unwrap();
+    let rk4 = kept.trajectory("rk4").unwrap();
     assert_eq!(rk4.t.last().copied(), Some(60.0));
     let e0 = diagnostics::energy(&p, 0.0, &rk4.states[0]);
     let drift = rk4
@@ -97,7 +98,12 @@ fn studied(name: &str, levels: u32) -> analysis::Analysis {
     let sc = shipped(name)
         .with_convergence(Some(levels), "test")
         .unwrap();
-    analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}).unwrap()
+    analysis::execute(
+        analysis::prepare(sc, None).unwrap(),
+        &|_| {},
+        &analysis::Nowhere,
+    )
+    .unwrap()
 }
 
 fn finding(a: &analysis::Analysis, id: SolverId) -> &Convergence {
@@ -211,18 +217,9 @@ fn an_engine_with_the_wrong_body_is_found_to_converge_to_something_else() {
     let wrong_groups = solidpend::model::Groups::new(&wrong_params);
     let wrong = problem(&wrong_params, &wrong_groups, &sc, grid);
     let spec = *sc.find_solver(SolverId::RapierDistance).unwrap();
-    let base = solvers::run(&spec, &wrong).unwrap();
     let yardstick = convergence::yardstick(&right, &sc.solvers[0], &reference.states).unwrap();
-    let c = convergence::study(
-        &wrong,
-        &reference.states,
-        &amplitudes,
-        yardstick,
-        &spec,
-        &base,
-        3,
-    )
-    .unwrap();
+    let c = convergence::study_levels(&wrong, &reference.states, &amplitudes, yardstick, &spec, 3)
+        .unwrap();
     eprintln!(
         "wrong body: levels {:?}, differences {:?}, finding {:?}",
         c.levels.iter().map(|l| l.error).collect::<Vec<_>>(),
@@ -235,17 +232,8 @@ fn an_engine_with_the_wrong_body_is_found_to_converge_to_something_else() {
         c.finding
     );
     // The same engine with the right body converges to the exact equations.
-    let base = solvers::run(&spec, &right).unwrap();
-    let c = convergence::study(
-        &right,
-        &reference.states,
-        &amplitudes,
-        yardstick,
-        &spec,
-        &base,
-        3,
-    )
-    .unwrap();
+    let c = convergence::study_levels(&right, &reference.states, &amplitudes, yardstick, &spec, 3)
+        .unwrap();
     assert!(
         matches!(c.finding, Finding::ToExact { .. }),
         "{:?}",

@@ -247,15 +247,16 @@ fn the_rope_goes_slack_when_the_model_tension_turns_negative() {
     // exact model's tension goes negative; rapier's rope (1 substep, see the scenario) must
     // slacken at the same time, while distance and rope agree as long as the string is taut.
     let prepared = analysis::prepare(shipped("slack-string"), None).unwrap();
-    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
-    let by_id = |id| &outcome.find(id).unwrap().run.trajectory;
+    let kept = analysis::Collect::default();
+    let outcome = analysis::execute(prepared, &|_| {}, &kept).unwrap();
+    let by_id = |id: SolverId| kept.trajectory(id.as_str()).unwrap();
     let (distance, rope) = (by_id(SolverId::RapierDistance), by_id(SolverId::RapierRope));
     let t_model = outcome
         .reference
         .diagnostics
         .first_slack_s
         .expect("the model predicts slack");
-    let t_rope = first_slack(rope).expect("the rope slackens");
+    let t_rope = first_slack(&rope).expect("the rope slackens");
     let dt = 1e-3;
     eprintln!("model tension < 0 first at {t_model} s, rope slack first at {t_rope} s");
     // Measured: 0.172 s and 0.173 s, one engine step apart.
@@ -351,7 +352,12 @@ fn the_engine_reads_back_its_initial_state() {
 /// convergence study (these tests look at single runs; `convergence.rs` tests the studies).
 fn analysed(name: &str) -> analysis::Analysis {
     let sc = shipped(name).with_convergence(None, "test").unwrap();
-    analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}).unwrap()
+    analysis::execute(
+        analysis::prepare(sc, None).unwrap(),
+        &|_| {},
+        &analysis::Nowhere,
+    )
+    .unwrap()
 }
 
 fn engine_ids() -> impl Iterator<Item = SolverId> {
@@ -401,10 +407,13 @@ fn the_engine_tension_is_the_models_while_the_string_is_taut() {
     // and 2.5e-3 N (rope) of 22.6 N. The bounds are 3x those. rapier's own written-back
     // impulse (the last substep's) missed the anchor's acceleration: 1.96 N off on paper-h200.
     for (name, bound) in [("paper-h200", 2e-3), ("moderate", 8e-3)] {
-        let a = analysed(name);
-        let model = a.reference.trajectory.diagnostics.tension.as_ref().unwrap();
+        let sc = shipped(name).with_convergence(None, "test").unwrap();
+        let kept = analysis::Collect::default();
+        analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}, &kept).unwrap();
+        let reference = kept.trajectory("reference").unwrap();
+        let model = reference.diagnostics.tension.as_ref().unwrap();
         for id in [SolverId::RapierDistance, SolverId::RapierRope] {
-            let t = &a.find(id).unwrap().run.trajectory;
+            let t = &kept.trajectory(id.as_str()).unwrap();
             let engine = t
                 .diagnostics
                 .tension
@@ -418,8 +427,8 @@ fn the_engine_tension_is_the_models_while_the_string_is_taut() {
             assert!(worst <= bound, "{name} {id}: {worst:e}");
         }
         // The multibody has no joint impulse to read.
-        let mb = a.find(SolverId::RapierMultibody).unwrap();
-        assert!(mb.run.trajectory.diagnostics.tension.is_none());
+        let mb = kept.trajectory("rapier-multibody").unwrap();
+        assert!(mb.diagnostics.tension.is_none());
     }
 }
 
@@ -491,7 +500,12 @@ fn a_rope_with_substeps_near_zero_tension_is_warned_about() {
             c.substeps = 4;
         }
     }
-    let four = analysis::execute(analysis::prepare(sc, None).unwrap(), &|_| {}).unwrap();
+    let four = analysis::execute(
+        analysis::prepare(sc, None).unwrap(),
+        &|_| {},
+        &analysis::Nowhere,
+    )
+    .unwrap();
     assert!(
         codes(&four).contains(&"rope-substeps"),
         "{:?}",

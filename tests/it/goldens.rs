@@ -81,8 +81,12 @@ fn slow_committed_reports_regenerate_byte_for_byte() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports");
     let mut analyses = Vec::new();
     for name in SHIPPED_REPORTS {
-        let a =
-            analysis::execute(analysis::prepare(shipped(name), None).unwrap(), &|_| {}).unwrap();
+        let a = analysis::execute(
+            analysis::prepare(shipped(name), None).unwrap(),
+            &|_| {},
+            &analysis::Nowhere,
+        )
+        .unwrap();
         let files: Vec<(String, Vec<u8>)> = render::scenario_files(&a, &Invocation::default())
             .into_iter()
             .filter(|(f, _)| committed(f))

@@ -19,5 +19,6 @@ mod periodic;
 mod registry;
 mod report;
 mod series;
+mod streaming;
 mod sweep;
 mod validation;

@@ -75,8 +75,9 @@ fn energy_minus_work_stays_constant_with_a_moving_anchor() {
     // The reference integrates W' = -T u . v_O1 beside the state; E(t) - E(0) - W(t) is zero only
     // if the tension, power and energy formulas are consistent with the equations of motion.
     let prepared = analysis::prepare(shipped("moderate"), Some(&[])).unwrap();
-    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
-    let reference = &outcome.reference.trajectory;
+    let kept = analysis::Collect::default();
+    analysis::execute(prepared, &|_| {}, &kept).unwrap();
+    let reference = &kept.trajectory("reference").unwrap();
     let residual = reference.diagnostics.energy_residual.as_ref().unwrap();
     let p = moderate();
     let energy_scale = p.m * p.g * (p.l + p.h);

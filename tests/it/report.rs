@@ -157,7 +157,7 @@ fn slow_a_report_with_every_solver() {
 #[test]
 fn markdown_tables_are_stable() {
     let prepared = analysis::prepare(shipped("fixed-anchor"), Some(&[SolverId::Rk4])).unwrap();
-    let outcome = analysis::execute(prepared, &|_| {}).unwrap();
+    let outcome = analysis::execute(prepared, &|_| {}, &analysis::Nowhere).unwrap();
     let checks: Vec<_> = outcome.checks.iter().map(|r| ("fixed-anchor", r)).collect();
     insta::assert_snapshot!("fixed_anchor_inputs", tables::inputs(&outcome).markdown());
     insta::assert_snapshot!("fixed_anchor_errors", tables::errors(&outcome).markdown());
@@ -404,6 +404,7 @@ fn a_verdict_claims_agreement_only_below_its_threshold() {
     let a = analysis::execute(
         analysis::prepare(shipped("moderate"), None).unwrap(),
         &|_| {},
+        &analysis::Nowhere,
     )
     .unwrap();
     let sentences = solidpend::render::report::verdict::sentences(&a);

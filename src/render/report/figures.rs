@@ -5,10 +5,10 @@
 //! drift).
 
 use super::plot::{Curve, Panel, svg};
-use crate::analysis::Analysis;
+use crate::analysis::{Analysis, Row};
 use crate::model::Params;
 use crate::render::style;
-use crate::spec::{Body, Quantity, ShapeKind, SolverId, SolverSpec};
+use crate::spec::{Body, Quantity, ShapeKind, SolverSpec};
 
 /// Axis labels of the four quantities (' = d/dt).
 const LABELS: [&str; 4] = ["theta [rad]", "phi [rad]", "theta' [rad/s]", "phi' [rad/s]"];
@@ -34,27 +34,20 @@ fn tau(a: &Analysis, t: f64) -> f64 {
     a.scenario.params.omega * t
 }
 
-fn per_solver(a: &Analysis, f: impl Fn(usize, &[f64; 4]) -> (f64, f64)) -> Vec<Curve> {
+fn per_solver(a: &Analysis, f: impl Fn(&Row) -> (f64, f64)) -> Vec<Curve> {
     a.runs()
         .map(|r| Curve {
             name: r.id().to_string(),
             style: style::of(r.id()),
-            points: r
-                .trajectory
-                .states
-                .iter()
-                .enumerate()
-                .map(|(k, x)| f(k, x))
-                .collect(),
+            points: r.shown.rows.iter().map(&f).collect(),
         })
         .collect()
 }
 
 fn timeseries(a: &Analysis) -> String {
-    let t = &a.reference.trajectory.t;
     let panels: Vec<Panel> = (0..4)
         .map(|q| {
-            let curves = per_solver(a, |k, x| (tau(a, t[k]), x[q]));
+            let curves = per_solver(a, |r| (tau(a, r.t), r.state[q]));
             Panel::new(
                 &format!("{} against tau = w t", Quantity::ALL[q]),
                 "tau",
@@ -69,7 +62,7 @@ fn timeseries(a: &Analysis) -> String {
 fn phase(a: &Analysis) -> String {
     let panels: Vec<Panel> = (0..2)
         .map(|q| {
-            let curves = per_solver(a, |_, x| (x[q], x[q + 2]));
+            let curves = per_solver(a, |r| (r.state[q], r.state[q + 2]));
             Panel::new(
                 &format!("phase portrait of {}", Quantity::ALL[q]),
                 LABELS[q],
@@ -82,7 +75,6 @@ fn phase(a: &Analysis) -> String {
 }
 
 fn errors(a: &Analysis) -> String {
-    let reference = &a.reference.trajectory;
     let panels: Vec<Panel> = (0..4)
         .map(|q| {
             let curves = a
@@ -93,12 +85,10 @@ fn errors(a: &Analysis) -> String {
                     style: style::of(c.run.id()),
                     points: c
                         .run
-                        .trajectory
-                        .states
+                        .shown
+                        .rows
                         .iter()
-                        .zip(&reference.states)
-                        .zip(&reference.t)
-                        .map(|((x, y), &t)| (tau(a, t), x[q] - y[q]))
+                        .map(|r| (tau(a, r.t), r.error[q]))
                         .collect(),
                 })
                 .collect();
@@ -120,58 +110,46 @@ fn errors(a: &Analysis) -> String {
 }
 
 fn diagnostics(a: &Analysis) -> Option<String> {
-    let curve = |id: SolverId, t: &[f64], values: &mut dyn Iterator<Item = f64>| Curve {
-        name: id.to_string(),
-        style: style::of(id),
-        points: t.iter().zip(values).map(|(&t, v)| (tau(a, t), v)).collect(),
-    };
-    let column =
-        |pick: fn(&crate::solvers::Diagnostics) -> Option<&Vec<f64>>, engine: bool| -> Vec<Curve> {
-            a.runs()
-                .filter(|r| matches!(r.spec, SolverSpec::Engine(_)) == engine)
-                .filter_map(|r| {
-                    let values = pick(&r.trajectory.diagnostics)?;
-                    Some(curve(r.id(), &r.trajectory.t, &mut values.iter().copied()))
+    let column = |pick: fn(&Row) -> Option<f64>, engine: bool| -> Vec<Curve> {
+        a.runs()
+            .filter(|r| matches!(r.spec, SolverSpec::Engine(_)) == engine)
+            .filter_map(|r| {
+                let points: Option<Vec<(f64, f64)>> = r
+                    .shown
+                    .rows
+                    .iter()
+                    .map(|row| pick(row).map(|v| (tau(a, row.t), v)))
+                    .collect();
+                Some(Curve {
+                    name: r.id().to_string(),
+                    style: style::of(r.id()),
+                    points: points.filter(|p| !p.is_empty())?,
                 })
-                .collect()
-        };
+            })
+            .collect()
+    };
     let mut panels = Vec::new();
     // The taut-string model's tension, as each ODE solver's state gives it.
-    let tension = column(|d| d.tension.as_ref(), false);
+    let tension = column(|r| r.tension, false);
     if !tension.is_empty() {
         let mut p = Panel::new("model tension (T = 0 marked)", "tau", "T [N]", tension);
         p.hline = Some(0.0);
         panels.push(p);
     }
     // The engine's own tension, from its joint's impulse, against the model's.
-    let model = a.reference.trajectory.diagnostics.tension.as_ref();
-    let engine: Vec<Curve> = a
-        .compared
-        .iter()
-        .filter_map(|c| {
-            let own = c.run.trajectory.diagnostics.tension.as_ref()?;
-            let model = model?;
-            matches!(c.run.spec, SolverSpec::Engine(_)).then(|| {
-                curve(
-                    c.run.id(),
-                    &c.run.trajectory.t,
-                    &mut own.iter().zip(model).map(|(e, m)| e - m),
-                )
-            })
-        })
-        .collect();
+    let engine = column(|r| r.tension_error, true);
     if !engine.is_empty() {
         let mut p = Panel::new("|engine tension - model tension|", "tau", "T [N]", engine);
         p.log_y = true;
         panels.push(p);
     }
-    let energy = column(|d| d.energy_residual.as_ref(), false);
+    let energy = column(|r| r.energy_residual, false);
     if !energy.is_empty() {
         let mut p = Panel::new("|E - E0 - W|", "tau", "residual [J]", energy);
         p.log_y = true;
         panels.push(p);
     }
-    let drift = column(|d| d.drift.as_ref(), true);
+    let drift = column(|r| r.drift, true);
     if !drift.is_empty() {
         let mut p = Panel::new("joint drift ||O1 O2| - l|", "tau", "drift [m]", drift);
         p.log_y = true;
@@ -193,7 +171,7 @@ fn diagnostics(a: &Analysis) -> Option<String> {
 /// Each level of a study at its work: (right-hand-side evaluations for the RK4 solvers or steps
 /// for the engine, error); the work doubles from level to level.
 fn by_work(c: &crate::analysis::Compared, s: &crate::analysis::Convergence) -> Vec<(f64, f64)> {
-    let cost = c.run.trajectory.cost;
+    let cost = c.run.cost;
     let base = cost.rhs_evals.unwrap_or(cost.steps) as f64;
     s.levels
         .iter()

@@ -9,11 +9,8 @@ use std::fmt::Write as _;
 use super::{
     CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, shown, tables, verdict,
 };
-use crate::analysis::Analysis;
+use crate::analysis::{Analysis, fold};
 use crate::render::{html_head, style, xml};
-
-/// At most this many animation frames are embedded.
-const MAX_FRAMES: usize = 600;
 
 pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> String {
     let sc = &a.scenario;
@@ -111,9 +108,10 @@ pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> St
 
 fn animation(a: &Analysis) -> String {
     let p = &a.scenario.params;
-    let t = &a.reference.trajectory.t;
-    let stride = t.len().div_ceil(MAX_FRAMES).max(1);
-    let frames: Vec<usize> = (0..t.len()).step_by(stride).collect();
+    // At most `fold::FRAMES` frames, at the samples the analysis keeps for them.
+    let grid = a.scenario.time;
+    let n = grid.n_samples();
+    let frames: Vec<usize> = (0..n).step_by(fold::frame_stride(n)).collect();
     // The body's outline in its own frame (O2 at the origin, C at (0, -h) at phi = 0), so
     // that the animation draws the real solid; the reference's largest angle sets the gain.
     let body: Vec<String> = super::outline(p, &a.scenario.body, [0.0, 0.0], 0.0)
@@ -134,7 +132,7 @@ fn animation(a: &Analysis) -> String {
     data.push_str(
         &frames
             .iter()
-            .map(|&k| format!("{:.6}", t[k]))
+            .map(|&k| format!("{:.6}", grid.time(k)))
             .collect::<Vec<_>>()
             .join(","),
     );
@@ -149,7 +147,10 @@ fn animation(a: &Analysis) -> String {
             let series = |q: usize| {
                 frames
                     .iter()
-                    .map(|&k| format!("{:.7e}", r.trajectory.states[k][q]))
+                    .map(|&k| {
+                        let row = r.shown.at(k).expect("the analysis keeps every frame");
+                        format!("{:.7e}", row.state[q])
+                    })
                     .collect::<Vec<_>>()
                     .join(",")
             };
