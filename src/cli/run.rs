@@ -54,6 +54,7 @@ pub(super) fn run_command(
         let staging = output::Staging::begin(out, &name)?;
         let streams = Folder {
             staging: &staging,
+            target: out.join(&name),
             error: Mutex::new(None),
         };
         let start = |id: SolverId| progress.start(&name, id.as_str());
@@ -113,6 +114,8 @@ pub(super) fn run_command(
 /// is kept (and the run fails with it once the solvers are done).
 struct Folder<'a> {
     staging: &'a output::Staging,
+    /// Where the folder goes: what an error names.
+    target: PathBuf,
     error: Mutex<Option<OutputError>>,
 }
 
@@ -133,7 +136,10 @@ impl Streams for Folder<'_> {
                 folder: self,
             })),
             Err(e) => {
-                self.keep(e);
+                self.keep(OutputError {
+                    path: self.target.join(&file).display().to_string(),
+                    source: e.source,
+                });
                 None
             }
         }
@@ -171,7 +177,7 @@ impl Drop for CsvFile<'_> {
             .and_then(|w| w.into_inner().map_err(|e| e.into_error()))
         {
             self.folder.keep(OutputError {
-                path: self.file.clone(),
+                path: self.folder.target.join(&self.file).display().to_string(),
                 source,
             });
         }

@@ -181,3 +181,53 @@ fn run_keeps_the_plots_of_a_convergence_study() {
     }
     assert!(dir.path().join("fast-mode/summary.json").is_file());
 }
+
+#[test]
+fn a_write_that_fails_while_the_csvs_stream_keeps_the_old_folder_and_leaves_nothing() {
+    // The CSVs are written as the solvers run, so a failing write (a full disk; here a file
+    // size limit, RLIMIT_FSIZE = 64 KiB, with SIGXFSZ ignored so that write returns EFBIG)
+    // comes mid-run: the run must fail naming the file, the old folder must stay as it was,
+    // and no staging folder may be left. reference.csv of the default run is about 270 KB.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    Command::cargo_bin("solidpend")
+        .unwrap()
+        .args(["run", "--solvers", "rk4", "--convergence", "1", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let folder = out.join("paper-h200");
+    let before = std::fs::read(folder.join("reference.csv")).unwrap();
+    let mut cmd = std::process::Command::new(assert_cmd::cargo::cargo_bin("solidpend"));
+    cmd.args(["run", "--solvers", "rk4", "--convergence", "1", "--out"])
+        .arg(&out);
+    use std::os::unix::process::CommandExt as _;
+    // SAFETY: between fork and exec only async-signal-safe calls: signal and setrlimit.
+    unsafe {
+        cmd.pre_exec(|| {
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            let limit = libc::rlimit {
+                rlim_cur: 64 * 1024,
+                rlim_max: 64 * 1024,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let result = cmd.output().unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("paper-h200/reference.csv") || stderr.contains("paper-h200/rk4.csv"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(std::fs::read(folder.join("reference.csv")).unwrap(), before);
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, vec!["paper-h200".to_string()], "{left:?}");
+}
