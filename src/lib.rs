@@ -16,6 +16,7 @@
 //! - [`render`]: every output format, pure; [`output`]: writing the bytes into place.
 
 pub mod analysis;
+pub mod claims;
 pub mod convergence;
 pub mod error;
 pub mod model;

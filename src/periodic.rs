@@ -106,6 +106,75 @@ pub fn find(p: &Params, gr: &Groups) -> Result<PeriodicOrbit, NoOrbit> {
     ))
 }
 
+/// The relative step of the central differences in [`find_for`]: the flow is accurate to about
+/// 1e-12 of the state at SHOOTING_TOL, so a step of 1e-6 of it leaves a rounding error of about
+/// 1e-6 in the monodromy matrix and a truncation error of about 1e-12 (a test measures the
+/// largest multiplier modulus 1.1e-9 from the exact variational one of [`find`] on paper-h200).
+const DIFFERENCE_STEP: f64 = 1e-6;
+
+/// The 2 pi-periodic orbit of any augmented system ([`OdeSystem<5>`], the fifth component the
+/// anchor's work, started at zero and ignored) by Newton shooting from `guess`, with the
+/// monodromy matrix by central differences of the flow: for the systems without variational
+/// equations of their own (the paper's ODE). Its Floquet multipliers say whether that
+/// system's periodic solution is stable.
+pub fn find_for<S: OdeSystem<5>>(
+    system: &S,
+    period: f64,
+    guess: State,
+) -> Result<PeriodicOrbit, String> {
+    let flow = |x: &Vector4<f64>| -> Result<Vector4<f64>, String> {
+        let y0 = [x[0], x[1], x[2], x[3], 0.0];
+        let dense = dop853::solve(system, 0.0, y0, &[period], SHOOTING_TOL, MAX_SHOOTING_STEPS)
+            .map_err(|f| {
+                format!(
+                    "the shooting integration failed at t = {} s: {}",
+                    f.t_s, f.message
+                )
+            })?;
+        let y = dense.states[0];
+        Ok(Vector4::new(y[0], y[1], y[2], y[3]))
+    };
+    let monodromy = |x: &Vector4<f64>| -> Result<Matrix4<f64>, String> {
+        let h = DIFFERENCE_STEP * x.amax().max(1e-3);
+        let mut m = Matrix4::zeros();
+        for j in 0..4 {
+            let mut e = Vector4::zeros();
+            e[j] = h;
+            let column = (flow(&(x + e))? - flow(&(x - e))?) / (2.0 * h);
+            m.set_column(j, &column);
+        }
+        Ok(m)
+    };
+    let mut x = Vector4::from(guess);
+    let mut last_residual = f64::INFINITY;
+    for iteration in 1..=MAX_ITERATIONS {
+        let g = flow(&x)? - x;
+        let m = monodromy(&x)?;
+        let residual = relative(g.amax(), x.amax());
+        if residual <= RESIDUAL_TOL {
+            return Ok(orbit(x.into(), residual, iteration, &m));
+        }
+        if iteration > 3 && residual > last_residual {
+            return Err(format!(
+                "Newton shooting diverged at iteration {iteration} (residual {residual:.3e})"
+            ));
+        }
+        last_residual = residual;
+        let dx = (m - Matrix4::identity())
+            .lu()
+            .solve(&(-g))
+            .ok_or("the shooting Jacobian M - I is singular (a free mode is 2 pi-periodic)")?;
+        x += dx;
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err("Newton shooting produced a non-finite state".into());
+        }
+    }
+    Err(format!(
+        "Newton shooting did not converge in {MAX_ITERATIONS} iterations (residual \
+         {last_residual:.3e} > {RESIDUAL_TOL:e})"
+    ))
+}
+
 /// Integrates the exact equations with their variational equations over `duration` (s) from
 /// `x0` at t = 0; returns the final state and the monodromy (state-transition) matrix.
 pub fn flow_with_monodromy(

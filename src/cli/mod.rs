@@ -1,9 +1,10 @@
 //! Command-line interface: flag parsing (clap) and dispatch to the `run`, `check`,
-//! `convergence`, `sweep`, `sweep-merge` and `explain` commands, each in its own file, with their text and JSON
-//! printing and the progress bar. Inputs are all validated before any solver runs, and outputs
+//! `convergence`, `sweep`, `sweep-merge`, `claims` and `explain` commands, each in its own
+//! file, with their text and JSON printing and the progress bar. Inputs are all validated before any solver runs, and outputs
 //! are written only once everything they depend on is known good.
 
 mod check;
+mod claims;
 mod explain;
 mod progress;
 mod run;
@@ -110,6 +111,24 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Judge a claims file's claims (the paper's statements) in each of its worlds and write
+    /// the ledger DIR/claims-<name>/: claims.json, claims.md, claims.html and a figure per
+    /// trend claim. Exit 0 whatever the verdicts, unless --fail-on.
+    Claims {
+        /// The claims file (TOML; docs/claims.md).
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Exit 1 when any claim fails in this world (one of the file's worlds).
+        #[arg(long, value_name = "WORLD", value_parser = parse_solver)]
+        fail_on: Option<SolverId>,
+        /// Worker threads for the solvers; default: the machine's cores.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
     /// Print derived groups, mode frequencies, resonance distances and warnings, without running.
     Explain {
         /// A scenario file; with none, the embedded default.
@@ -136,6 +155,9 @@ pub enum CliError {
     Output(#[from] OutputError),
     #[error("some checks failed")]
     ChecksFailed,
+    /// The ledger was written, but claims fail in the world `--fail-on` names.
+    #[error("{0} claim(s) fail in the --fail-on world; the ledger was written")]
+    ClaimsFailed(usize),
     /// Every output was written, but these solvers failed (named in the reports).
     #[error("{0} solver run(s) failed; the other solvers' results and the reports were written")]
     SolversFailed(usize),
@@ -148,6 +170,7 @@ impl CliError {
             CliError::Solve(_)
             | CliError::Output(_)
             | CliError::ChecksFailed
+            | CliError::ClaimsFailed(_)
             | CliError::SolversFailed(_) => 1,
         }
     }
@@ -202,6 +225,13 @@ pub fn main() -> Result<(), CliError> {
             out,
             format,
         } => sweep::merge_command(&target, out.as_deref(), format),
+        Command::Claims {
+            file,
+            out,
+            fail_on,
+            jobs,
+            format,
+        } => claims::claims_command(&file, &out, fail_on, jobs, format),
         Command::Explain { scenario, format } => {
             let scenario = load_all(scenario.as_slice())?.remove(0);
             print!("{}", explain::explain(&scenario, format));

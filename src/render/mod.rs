@@ -5,6 +5,7 @@
 //! ([`convergence`]). Nothing here computes a metric or touches the file system: the analysis
 //! computed the numbers and `output` writes the bytes.
 
+pub mod claims;
 pub mod console;
 pub mod convergence;
 pub mod csv;

@@ -19,9 +19,9 @@ pub struct PaperOdeConsistent {
 
 /// The consistent pair with e = h/l in physical variables, plus W' = P with the exact
 /// model's tension at the trajectory's state (as for `paper-ode`).
-struct ConsistentSystem<'a> {
-    params: &'a Params,
-    groups: &'a Groups,
+pub struct ConsistentSystem<'a> {
+    pub params: &'a Params,
+    pub groups: &'a Groups,
 }
 
 impl OdeSystem<5> for ConsistentSystem<'_> {

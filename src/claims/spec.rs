@@ -1,0 +1,506 @@
+//! The claims file: its TOML form ([`RawFile`]), and the validated [`ClaimsFile`] every key of
+//! which has been checked, with the file, the key and the value named when one is refused.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use strum::{Display, IntoStaticStr, VariantNames};
+
+use crate::error::InputError;
+use crate::scenario::{self, MAX_NAME, Scenario};
+use crate::spec::{Quantity, SolverId};
+
+/// The default tolerance of a `constant` trend: the values' spread over their largest
+/// magnitude.
+pub const DEFAULT_TOLERANCE: f64 = 0.1;
+
+/// What is measured of a world's run.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Display, IntoStaticStr, VariantNames,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum MeasureKind {
+    /// max |x| over the run.
+    Amplitude,
+    /// The number of oscillations: zero crossings of x minus its mean over the run, halved.
+    Waves,
+    /// max |x - x_against| / max |x_against|: the relative max-abs difference from another
+    /// world.
+    Error,
+    /// The largest Floquet multiplier modulus of the world's own equations' periodic orbit.
+    Floquet,
+    /// A dimensionless group of the scenario (the same in every world).
+    Group,
+}
+
+/// A trend over the scenarios, in the claims file's order.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Display, IntoStaticStr, VariantNames,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum Trend {
+    /// Every value larger than the one before.
+    Increasing,
+    /// Every value smaller than the one before.
+    Decreasing,
+    /// (max - min) <= tolerance x max |value|.
+    Constant,
+}
+
+/// The groups a `group` measure can name (`solidpend explain` prints them).
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Display, IntoStaticStr, VariantNames,
+)]
+#[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
+pub enum GroupName {
+    /// h / l.
+    Eps,
+    /// a / h.
+    Delta,
+    /// b / h.
+    Sigma,
+    /// h^2 / (h^2 + J/m).
+    Mu,
+    /// l^2 / (h^2 + J/m).
+    Gamma,
+    /// sqrt(g / (l w^2)).
+    OmegaN,
+    /// sqrt(g h / ((h^2 + J/m) w^2)).
+    BigOmega,
+}
+
+impl GroupName {
+    /// Its value in `g`.
+    pub fn of(self, g: &crate::model::Groups) -> f64 {
+        match self {
+            GroupName::Eps => g.eps,
+            GroupName::Delta => g.delta,
+            GroupName::Sigma => g.sigma,
+            GroupName::Mu => g.mu,
+            GroupName::Gamma => g.gamma,
+            GroupName::OmegaN => g.omega_n(),
+            GroupName::BigOmega => g.big_omega(),
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBound {
+    min: Option<f64>,
+    max: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawClaim {
+    id: String,
+    text: String,
+    section: Option<String>,
+    quantity: Option<Quantity>,
+    measure: MeasureKind,
+    against: Option<SolverId>,
+    group: Option<GroupName>,
+    trend: Option<Trend>,
+    tolerance: Option<f64>,
+    bound: Option<RawBound>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawUnchecked {
+    text: String,
+    section: Option<String>,
+    why: String,
+}
+
+/// The claims file as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    name: String,
+    source: String,
+    description: Option<String>,
+    scenarios: Vec<String>,
+    worlds: Vec<SolverId>,
+    #[serde(rename = "claim")]
+    claims: Vec<RawClaim>,
+    #[serde(default)]
+    unchecked: Vec<RawUnchecked>,
+}
+
+/// What a claim measures.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "measure", rename_all = "kebab-case")]
+pub enum Measure {
+    Amplitude {
+        quantity: Quantity,
+    },
+    Waves {
+        quantity: Quantity,
+    },
+    Error {
+        quantity: Quantity,
+        against: SolverId,
+    },
+    Floquet,
+    Group {
+        group: GroupName,
+    },
+}
+
+/// How a claim's values are judged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Test {
+    Trend { trend: Trend, tolerance: f64 },
+    Bound { min: Option<f64>, max: Option<f64> },
+}
+
+/// One checked statement of the paper.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Claim {
+    pub id: String,
+    /// The paper's words.
+    pub text: String,
+    /// Where the paper says it.
+    pub section: Option<String>,
+    pub measure: Measure,
+    pub test: Test,
+}
+
+/// A statement of the paper that is not checked, and why.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Unchecked {
+    pub text: String,
+    pub section: Option<String>,
+    pub why: String,
+}
+
+/// A validated claims file with its scenarios loaded.
+#[derive(Clone, Debug)]
+pub struct ClaimsFile {
+    pub name: String,
+    /// The file as given.
+    pub file: String,
+    pub source: String,
+    pub description: Option<String>,
+    /// The scenarios in the file's order (the order trends are judged in), each with the path
+    /// the file gives.
+    pub scenarios: Vec<(String, Scenario)>,
+    pub worlds: Vec<SolverId>,
+    pub claims: Vec<Claim>,
+    pub unchecked: Vec<Unchecked>,
+}
+
+fn invalid(file: &str, key: String, value: impl std::fmt::Display, rule: &str) -> InputError {
+    InputError::Invalid {
+        file: file.to_string(),
+        key,
+        value: value.to_string(),
+        rule: rule.to_string(),
+    }
+}
+
+/// Reads and validates the claims file `path` and every scenario it names (paths relative to
+/// the file). Nothing is run.
+pub fn read(path: &Path) -> Result<ClaimsFile, InputError> {
+    let file = path.display().to_string();
+    let text = scenario::read_input(path)?;
+    let raw: RawFile = scenario::from_toml(&text, &file)?;
+    let f = file.as_str();
+    if raw.name.is_empty()
+        || raw.name.len() > MAX_NAME
+        || !raw
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(invalid(
+            f,
+            "name".into(),
+            format!("{:?}", raw.name),
+            &format!(
+                "must be 1 to {MAX_NAME} letters, digits, '-' or '_' (it names the folder \
+                 claims-<name>)"
+            ),
+        ));
+    }
+    if raw.scenarios.is_empty() {
+        return Err(invalid(
+            f,
+            "scenarios".into(),
+            "[]",
+            "must list at least one scenario",
+        ));
+    }
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut scenarios = Vec::new();
+    for (i, s) in raw.scenarios.iter().enumerate() {
+        let p: PathBuf = dir.join(s);
+        let sc = Scenario::load(&p).map_err(|e| InputError::Unsatisfiable {
+            file: file.clone(),
+            key: format!("scenarios[{i}] = {s:?}"),
+            message: e.to_string(),
+        })?;
+        scenarios.push((s.clone(), sc));
+    }
+    if raw.worlds.is_empty() {
+        return Err(invalid(
+            f,
+            "worlds".into(),
+            "[]",
+            "must list at least one solver id",
+        ));
+    }
+    for (i, w) in raw.worlds.iter().enumerate() {
+        if raw.worlds[..i].contains(w) {
+            return Err(invalid(f, format!("worlds[{i}]"), w, "is listed twice"));
+        }
+        for (s, sc) in &scenarios {
+            if sc.find_solver(*w).is_none() {
+                return Err(invalid(
+                    f,
+                    format!("worlds[{i}]"),
+                    w,
+                    &format!("scenario {s} does not configure it: add it to its [solvers]"),
+                ));
+            }
+        }
+    }
+    if raw.claims.is_empty() {
+        return Err(invalid(
+            f,
+            "claim".into(),
+            "[]",
+            "must hold at least one [[claim]]",
+        ));
+    }
+    let mut claims: Vec<Claim> = Vec::new();
+    for (i, c) in raw.claims.into_iter().enumerate() {
+        let key = |k: &str| format!("claim[{i}] ({}).{k}", c.id);
+        if c.id.is_empty()
+            || !c
+                .id
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_')
+            || c.id.len() > MAX_NAME
+        {
+            return Err(invalid(
+                f,
+                format!("claim[{i}].id"),
+                format!("{:?}", c.id),
+                "must be letters, digits, '-' or '_' (it names the claim's figure)",
+            ));
+        }
+        if claims.iter().any(|d| d.id == c.id) {
+            return Err(invalid(f, key("id"), &c.id, "is used by another claim"));
+        }
+        let needs_quantity = matches!(
+            c.measure,
+            MeasureKind::Amplitude | MeasureKind::Waves | MeasureKind::Error
+        );
+        let quantity = match (needs_quantity, c.quantity) {
+            (true, Some(q)) => Some(q),
+            (true, None) => {
+                return Err(invalid(
+                    f,
+                    key("quantity"),
+                    "(missing)",
+                    &format!(
+                        "measure = \"{}\" needs a quantity: one of {}",
+                        c.measure,
+                        Quantity::VARIANTS.join(", ")
+                    ),
+                ));
+            }
+            (false, Some(q)) => {
+                return Err(invalid(
+                    f,
+                    key("quantity"),
+                    q,
+                    &format!(
+                        "measure = \"{}\" is not of one quantity: remove the key",
+                        c.measure
+                    ),
+                ));
+            }
+            (false, None) => None,
+        };
+        if let Some(a) = c.against
+            && c.measure != MeasureKind::Error
+        {
+            return Err(invalid(
+                f,
+                key("against"),
+                a,
+                "only measure = \"error\" compares with another world",
+            ));
+        }
+        if let Some(g) = c.group
+            && c.measure != MeasureKind::Group
+        {
+            return Err(invalid(
+                f,
+                key("group"),
+                g,
+                "only measure = \"group\" names a group",
+            ));
+        }
+        let measure = match c.measure {
+            MeasureKind::Amplitude => Measure::Amplitude {
+                quantity: quantity.expect("checked"),
+            },
+            MeasureKind::Waves => Measure::Waves {
+                quantity: quantity.expect("checked"),
+            },
+            MeasureKind::Error => {
+                let against = c.against.unwrap_or(SolverId::Reference);
+                for (s, sc) in &scenarios {
+                    if sc.find_solver(against).is_none() {
+                        return Err(invalid(
+                            f,
+                            key("against"),
+                            against,
+                            &format!("scenario {s} does not configure it"),
+                        ));
+                    }
+                }
+                Measure::Error {
+                    quantity: quantity.expect("checked"),
+                    against,
+                }
+            }
+            MeasureKind::Floquet => Measure::Floquet,
+            MeasureKind::Group => Measure::Group {
+                group: c.group.ok_or_else(|| {
+                    invalid(
+                        f,
+                        key("group"),
+                        "(missing)",
+                        &format!(
+                            "measure = \"group\" needs a group: one of {}",
+                            GroupName::VARIANTS.join(", ")
+                        ),
+                    )
+                })?,
+            },
+        };
+        let test = match (c.trend, c.bound) {
+            (Some(trend), None) => {
+                if scenarios.len() < 2 {
+                    return Err(invalid(
+                        f,
+                        key("trend"),
+                        trend,
+                        "a trend needs at least two scenarios",
+                    ));
+                }
+                let tolerance = match (trend, c.tolerance) {
+                    (Trend::Constant, None) => DEFAULT_TOLERANCE,
+                    (Trend::Constant, Some(t)) if t.is_finite() && t > 0.0 && t < 1.0 => t,
+                    (Trend::Constant, Some(t)) => {
+                        return Err(invalid(
+                            f,
+                            key("tolerance"),
+                            t,
+                            "must be in (0, 1): the allowed spread over the largest value",
+                        ));
+                    }
+                    (_, Some(t)) => {
+                        return Err(invalid(
+                            f,
+                            key("tolerance"),
+                            t,
+                            "only trend = \"constant\" takes a tolerance",
+                        ));
+                    }
+                    (_, None) => 0.0,
+                };
+                Test::Trend { trend, tolerance }
+            }
+            (None, Some(b)) => {
+                if let Some(t) = c.tolerance {
+                    return Err(invalid(
+                        f,
+                        key("tolerance"),
+                        t,
+                        "only trend = \"constant\" takes a tolerance",
+                    ));
+                }
+                for (k, v) in [("min", b.min), ("max", b.max)] {
+                    if let Some(v) = v
+                        && !v.is_finite()
+                    {
+                        return Err(invalid(f, key(&format!("bound.{k}")), v, "must be finite"));
+                    }
+                }
+                match (b.min, b.max) {
+                    (None, None) => {
+                        return Err(invalid(f, key("bound"), "{}", "needs min, max or both"));
+                    }
+                    (Some(lo), Some(hi)) if lo > hi => {
+                        return Err(invalid(
+                            f,
+                            key("bound"),
+                            format!("{{ min = {lo}, max = {hi} }}"),
+                            "min must not exceed max",
+                        ));
+                    }
+                    _ => {}
+                }
+                Test::Bound {
+                    min: b.min,
+                    max: b.max,
+                }
+            }
+            (Some(_), Some(_)) => {
+                return Err(invalid(
+                    f,
+                    key("trend"),
+                    "and bound",
+                    "a claim has a trend or a bound, not both",
+                ));
+            }
+            (None, None) => {
+                return Err(invalid(
+                    f,
+                    key("trend"),
+                    "(missing)",
+                    &format!(
+                        "a claim needs a trend ({}) or a bound ({{ min, max }})",
+                        Trend::VARIANTS.join(", ")
+                    ),
+                ));
+            }
+        };
+        claims.push(Claim {
+            id: c.id,
+            text: c.text,
+            section: c.section,
+            measure,
+            test,
+        });
+    }
+    Ok(ClaimsFile {
+        name: raw.name,
+        file,
+        source: raw.source,
+        description: raw.description,
+        scenarios,
+        worlds: raw.worlds,
+        claims,
+        unchecked: raw
+            .unchecked
+            .into_iter()
+            .map(|u| Unchecked {
+                text: u.text,
+                section: u.section,
+                why: u.why,
+            })
+            .collect(),
+    })
+}
