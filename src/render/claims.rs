@@ -220,11 +220,22 @@ fn has_figure(j: &Judged) -> bool {
 
 /// The figure of a trend claim: the measure against h, one line (with markers) per world.
 fn figure(ledger: &Ledger, j: &Judged) -> String {
+    // A world whose values equal an earlier one's is drawn under it: the legend says so. The
+    // legend strip holds about 30 characters: the names without their article.
+    let short = |w: SolverId| world_name(w).trim_start_matches("the ").to_string();
+    let name = |i: usize| -> String {
+        let (w, r) = &j.worlds[i];
+        match j.worlds[..i].iter().find(|(_, e)| e.values == r.values) {
+            Some((twin, _)) => format!("{} = {}", short(*w), short(*twin)),
+            None => short(*w),
+        }
+    };
     let curves: Vec<Curve> = j
         .worlds
         .iter()
-        .map(|(w, r)| Curve {
-            name: world_name(*w),
+        .enumerate()
+        .map(|(i, (w, r))| Curve {
+            name: name(i),
             style: style::of(*w),
             points: ledger
                 .scenarios
@@ -366,15 +377,15 @@ fn html(ledger: &Ledger, figs: &[(String, String)]) -> String {
             .join(", "))
     );
     let _ = writeln!(s, "<p><strong>{}</strong></p>", xml(&headline(ledger)));
-    s.push_str("<h2>Claims</h2>\n");
+    s.push_str("<h2 id=\"claims\">Claims</h2>\n");
     s.push_str(&table(ledger).html());
-    s.push_str("<h2>In words</h2>\n<ul>\n");
+    s.push_str("<h2 id=\"in-words\">In words</h2>\n<ul>\n");
     for j in &ledger.judged {
         let _ = writeln!(s, "<li>{}</li>", xml(&sentence(ledger, j)));
     }
     s.push_str("</ul>\n");
     if !ledger.unchecked.is_empty() {
-        s.push_str("<h2>Not checked</h2>\n<ul>\n");
+        s.push_str("<h2 id=\"not-checked\">Not checked</h2>\n<ul>\n");
         for u in &ledger.unchecked {
             let at = u
                 .section
@@ -391,7 +402,7 @@ fn html(ledger: &Ledger, figs: &[(String, String)]) -> String {
         }
         s.push_str("</ul>\n");
     }
-    s.push_str("<h2>Figures</h2>\n");
+    s.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for (name, _) in figs {
         let _ = writeln!(
             s,

@@ -66,6 +66,20 @@ pub fn render(analyses: &[&Analysis]) -> Vec<(String, Vec<u8>)> {
             "<h2>The paper's rods across h</h2>\n<p>{}</p>",
             xml(&text)
         );
+        // The claims ledger (`solidpend claims claims/paper.toml`, into the same folder).
+        let ledger = "Whether the paper's statements about these rods hold, claim by claim, in \
+             the physics, in its ODE and in its printed series";
+        let _ = writeln!(
+            md,
+            "{ledger}: the claims ledger [claims-paper/claims.md](claims-paper/claims.md) \
+             (`solidpend claims claims/paper.toml` writes it into the same folder).\n"
+        );
+        let _ = writeln!(
+            html,
+            "<p>{}: the claims ledger <a href=\"claims-paper/claims.html\">claims-paper</a> \
+             (<code>solidpend claims claims/paper.toml</code> writes it into the same folder).</p>",
+            xml(ledger)
+        );
         for (f, _) in &figures {
             let _ = writeln!(md, "![{f}]({f})\n");
             let _ = writeln!(html, "<figure><img src=\"{f}\" alt=\"{f}\"/></figure>");

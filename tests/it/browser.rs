@@ -247,3 +247,52 @@ fn slow_sweep_reports_render_in_a_real_browser() {
         );
     }
 }
+
+/// The committed claims ledger: every section, every figure loaded without a console message,
+/// and a screenshot that is not an empty page.
+#[test]
+fn slow_the_claims_ledger_renders_in_a_real_browser() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = root.join("reports/claims-paper/claims.html");
+    let (dom, log) = run(
+        &page,
+        &[
+            "--enable-logging=stderr".into(),
+            "--v=0".into(),
+            "--dump-dom".into(),
+        ],
+    );
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "{}", console.join("\n"));
+    for id in ["claims", "in-words", "not-checked", "figures"] {
+        assert!(dom.contains(&format!("id=\"{id}\"")), "no section {id}");
+    }
+    let figures: Vec<&str> = dom
+        .split("<img src=\"")
+        .skip(1)
+        .filter_map(|s| s.split('"').next())
+        .collect();
+    assert!(figures.len() >= 8, "{} figures", figures.len());
+    for f in &figures {
+        assert!(
+            root.join("reports/claims-paper").join(f).is_file(),
+            "{f} is missing"
+        );
+    }
+    // The scenario index links the ledger.
+    let index = std::fs::read_to_string(root.join("reports/index.html")).unwrap();
+    assert!(index.contains("href=\"claims-paper/claims.html\""));
+    let shots = root.join("target/browser");
+    std::fs::create_dir_all(&shots).unwrap();
+    let shot = shots.join("claims-paper.png");
+    run(
+        &page,
+        &[
+            "--window-size=1300,2600".into(),
+            format!("--screenshot={}", shot.display()),
+        ],
+    );
+    // Measured at this window size: the ledger 703 KB, an empty page 14.8 KB.
+    let bytes = std::fs::metadata(&shot).unwrap().len();
+    assert!(bytes > 100_000, "the screenshot ({bytes} B) looks empty");
+}

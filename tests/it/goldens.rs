@@ -138,3 +138,34 @@ fn the_golden_comparison_tells_numbers_from_text() {
         vec![Err("p="), Ok(-3.5e-7), Err(",x")]
     );
 }
+
+#[test]
+fn the_committed_claims_ledger_regenerates() {
+    // `solidpend claims claims/paper.toml --out reports` (run from the repository root, which
+    // is also where cargo runs the tests, so the file is named alike).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let file = Path::new("claims/paper.toml");
+    assert!(root.join(file).is_file());
+    let spec = solidpend::claims::read(&root.join(file)).unwrap();
+    let spec = solidpend::claims::ClaimsFile {
+        file: file.display().to_string(),
+        ..spec
+    };
+    let ledger = solidpend::claims::evaluate(spec, &|_| {}).unwrap();
+    let folder = root.join("reports/claims-paper");
+    let mut on_disk: Vec<String> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    on_disk.sort();
+    let files = render::claims::files(&ledger);
+    let mut rendered: Vec<String> = files.iter().map(|(f, _)| f.clone()).collect();
+    rendered.sort();
+    assert_eq!(on_disk, rendered, "reports/claims-paper holds other files");
+    for (name, bytes) in files {
+        let golden = std::fs::read_to_string(folder.join(&name)).unwrap();
+        if let Some(d) = difference(&golden, std::str::from_utf8(&bytes).unwrap()) {
+            panic!("reports/claims-paper/{name} does not regenerate ({d})");
+        }
+    }
+}

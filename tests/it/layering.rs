@@ -27,6 +27,12 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("sweep", &["error", "model", "spec", "scenario", "analysis"]),
     (
+        "claims",
+        &[
+            "error", "model", "spec", "solvers", "scenario", "periodic", "analysis",
+        ],
+    ),
+    (
         "render",
         &[
             "model",
@@ -37,6 +43,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "analysis",
             "convergence",
             "sweep",
+            "claims",
         ],
     ),
     ("output", &["error"]),
