@@ -7,36 +7,8 @@
 //! growth is about 3 x 32 bytes a sample on two workers. Target (issue 12): the 10^6-sample run
 //! under 150 MB. Prints the growth per sample; exits 1 when the target is missed.
 
-use std::process::Command;
-
-/// Peak RSS (KiB) and wall time (s) of `solidpend run scenario --out out --jobs 2`.
-fn peak_kib(bin: &str, scenario: &std::path::Path, out: &std::path::Path) -> (i64, f64) {
-    let start = std::time::Instant::now();
-    // Reaped by wait4 below, which std's wait cannot replace: it alone returns the rusage.
-    #[allow(clippy::zombie_processes)]
-    let child = Command::new(bin)
-        .arg("run")
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .args(["--jobs", "2"])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("the solidpend binary runs");
-    let mut status = 0;
-    // SAFETY: rusage is plain data, zero is a valid value, and wait4 fills it for our child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = child.id() as libc::pid_t;
-    // SAFETY: pid is our own unwaited child; status and usage are valid for writes.
-    let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(waited, pid, "wait4 failed");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "the run failed"
-    );
-    (usage.ru_maxrss, start.elapsed().as_secs_f64())
-}
+#[path = "common/rss.rs"]
+mod rss;
 
 fn main() {
     // Under `cargo bench` libtest passes --bench; `cargo test --benches` passes nothing: only
@@ -71,7 +43,17 @@ fn main() {
             .join("\n");
         std::fs::write(&scenario, body).unwrap();
         let out = dir.path().join("out");
-        let (kib, secs) = peak_kib(bin, &scenario, &out);
+        let (kib, secs) = rss::peak_kib(
+            bin,
+            &[
+                "run".as_ref(),
+                scenario.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--jobs".as_ref(),
+                "2".as_ref(),
+            ],
+        );
         let samples = (duration * 1000.0) as u64 + 1;
         let mb = kib as f64 * 1024.0 / 1e6;
         println!("paper-h200, {samples:>7} samples: peak RSS {mb:6.1} MB ({secs:.1} s)");

@@ -6,34 +6,8 @@
 //! not grow with the number of points: the target is a ratio of at most 1.5. Exits 1 when
 //! the target is missed.
 
-use std::process::Command;
-
-fn peak_kib(bin: &str, sweep: &std::path::Path, out: &std::path::Path) -> (i64, f64) {
-    let start = std::time::Instant::now();
-    // Reaped by wait4 below, which std's wait cannot replace: it alone returns the rusage.
-    #[allow(clippy::zombie_processes)]
-    let child = Command::new(bin)
-        .arg("sweep")
-        .arg(sweep)
-        .arg("--out")
-        .arg(out)
-        .args(["--jobs", "2"])
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .expect("the solidpend binary runs");
-    let mut status = 0;
-    // SAFETY: rusage is plain data, zero is a valid value, and wait4 fills it for our child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = child.id() as libc::pid_t;
-    // SAFETY: pid is our own unwaited child; status and usage are valid for writes.
-    let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(waited, pid, "wait4 failed");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "the sweep failed"
-    );
-    (usage.ru_maxrss, start.elapsed().as_secs_f64())
-}
+#[path = "common/rss.rs"]
+mod rss;
 
 fn main() {
     // Under `cargo bench` libtest passes --bench; `cargo test --benches` passes nothing: only
@@ -56,7 +30,18 @@ fn main() {
             ),
         )
         .unwrap();
-        let (kib, secs) = peak_kib(bin, &file, &dir.path().join("out"));
+        let out = dir.path().join("out");
+        let (kib, secs) = rss::peak_kib(
+            bin,
+            &[
+                "sweep".as_ref(),
+                file.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--jobs".as_ref(),
+                "2".as_ref(),
+            ],
+        );
         println!(
             "sweep of {points:>3} points: peak RSS {:.1} MiB ({secs:.1} s)",
             kib as f64 / 1024.0

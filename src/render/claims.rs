@@ -315,6 +315,16 @@ fn figures(ledger: &Ledger) -> Vec<(String, String)> {
         .collect()
 }
 
+/// "paper-h50 (h = 50 m), paper-h200 (h = 200 m), ...".
+fn scenario_list(ledger: &Ledger) -> String {
+    ledger
+        .scenarios
+        .iter()
+        .map(|sc| format!("{} (h = {} m)", sc.name, sc.h_m))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn markdown(ledger: &Ledger, figs: &[(String, String)]) -> String {
     let mut s = format!("# Claims ledger: {}\n\n", ledger.name);
     if let Some(d) = &ledger.description {
@@ -325,12 +335,7 @@ fn markdown(ledger: &Ledger, figs: &[(String, String)]) -> String {
         "Source: {}. Claims file: `{}`. Scenarios, in the order trends are judged: {}.\n",
         ledger.source,
         ledger.file,
-        ledger
-            .scenarios
-            .iter()
-            .map(|sc| format!("{} (h = {} m)", sc.name, sc.h_m))
-            .collect::<Vec<_>>()
-            .join(", ")
+        scenario_list(ledger)
     );
     let _ = writeln!(s, "**{}**\n", headline(ledger));
     s.push_str("## Claims\n\n");
@@ -369,12 +374,7 @@ fn html(ledger: &Ledger, figs: &[(String, String)]) -> String {
          judged: {}. Data: <a href=\"claims.json\">claims.json</a>.</p>",
         xml(&ledger.source),
         xml(&ledger.file),
-        xml(&ledger
-            .scenarios
-            .iter()
-            .map(|sc| format!("{} (h = {} m)", sc.name, sc.h_m))
-            .collect::<Vec<_>>()
-            .join(", "))
+        xml(&scenario_list(ledger))
     );
     let _ = writeln!(s, "<p><strong>{}</strong></p>", xml(&headline(ledger)));
     s.push_str("<h2 id=\"claims\">Claims</h2>\n");

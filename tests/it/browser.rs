@@ -73,6 +73,21 @@ fn run(page: &Path, args: &[String]) -> (String, String) {
     (read(&out), read(&err))
 }
 
+/// The DOM of `page` after loading, which must have logged nothing to the console.
+fn quiet_dom(page: &Path, what: &str) -> String {
+    let (dom, log) = run(
+        page,
+        &[
+            "--enable-logging=stderr".into(),
+            "--v=0".into(),
+            "--dump-dom".into(),
+        ],
+    );
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "{what}: {}", console.join("\n"));
+    dom
+}
+
 fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
     let (dom, log) = run(
         page,
@@ -156,16 +171,7 @@ fn slow_reports_render_in_a_real_browser() {
     }
     // The index across the paper scenarios: no script, but every figure and link must load.
     let index = root.join("reports/index.html");
-    let (dom, log) = run(
-        &index,
-        &[
-            "--enable-logging=stderr".into(),
-            "--v=0".into(),
-            "--dump-dom".into(),
-        ],
-    );
-    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
-    assert!(console.is_empty(), "index: {}", console.join("\n"));
+    let dom = quiet_dom(&index, "index");
     for name in crate::goldens::SHIPPED_REPORTS {
         assert!(
             dom.contains(&format!("href=\"{name}/report.html\"")),
@@ -198,16 +204,7 @@ fn slow_sweep_reports_render_in_a_real_browser() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for name in ["series-validity", "engine-dt"] {
         let page = root.join(format!("reports/sweeps/{name}/report.html"));
-        let (dom, log) = run(
-            &page,
-            &[
-                "--enable-logging=stderr".into(),
-                "--v=0".into(),
-                "--dump-dom".into(),
-            ],
-        );
-        let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
-        assert!(console.is_empty(), "{name}: {}", console.join("\n"));
+        let dom = quiet_dom(&page, name);
         for id in [
             "verdict", "axes", "status", "figures", "slopes", "regions", "not-ok", "files",
         ] {
@@ -254,16 +251,7 @@ fn slow_sweep_reports_render_in_a_real_browser() {
 fn slow_the_claims_ledger_renders_in_a_real_browser() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let page = root.join("reports/claims-paper/claims.html");
-    let (dom, log) = run(
-        &page,
-        &[
-            "--enable-logging=stderr".into(),
-            "--v=0".into(),
-            "--dump-dom".into(),
-        ],
-    );
-    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
-    assert!(console.is_empty(), "{}", console.join("\n"));
+    let dom = quiet_dom(&page, "the ledger");
     for id in ["claims", "in-words", "not-checked", "figures"] {
         assert!(dom.contains(&format!("id=\"{id}\"")), "no section {id}");
     }

@@ -37,6 +37,16 @@ fn claims_file(dir: &Path, name: &str, claims: &str) -> PathBuf {
     path
 }
 
+/// The issue's headline claim: theta's amplitude falls with h (it rises in the physics).
+const THETA_AMPLITUDE_FALLS: &str = r#"
+[[claim]]
+id = "theta-amplitude-falls"
+text = "amplitudes decrease"
+quantity = "theta"
+measure = "amplitude"
+trend = "decreasing"
+"#;
+
 #[test]
 fn a_pure_cosine_has_its_amplitude_and_one_wave_per_period() {
     // x = A cos(2 pi 7 k / 1400) over 7 whole periods: max |x| = A at k = 0, and exactly two
@@ -104,21 +114,15 @@ fn the_paper_rods_give_the_independently_measured_amplitudes_and_wave_counts() {
     let file = claims_file(
         dir.path(),
         "rods",
-        r#"
-[[claim]]
-id = "theta-amplitude-falls"
-text = "amplitudes decrease"
-quantity = "theta"
-measure = "amplitude"
-trend = "decreasing"
-
+        &(THETA_AMPLITUDE_FALLS.to_string()
+            + r#"
 [[claim]]
 id = "phi-waves"
 text = "the number of the waves decrease"
 quantity = "phi"
 measure = "waves"
 trend = "decreasing"
-"#,
+"#),
     );
     let ledger = claims::evaluate(claims::read(&file).unwrap(), &|_| {}).unwrap();
     let world = |j: usize, w: usize| -> Vec<f64> {
@@ -182,18 +186,7 @@ fn floquet_multipliers_by_central_differences_match_the_variational_ones() {
 #[test]
 fn fail_on_exits_one_only_when_a_claim_fails_in_that_world() {
     let dir = tempfile::tempdir().unwrap();
-    let file = claims_file(
-        dir.path(),
-        "gate",
-        r#"
-[[claim]]
-id = "theta-amplitude-falls"
-text = "amplitudes decrease"
-quantity = "theta"
-measure = "amplitude"
-trend = "decreasing"
-"#,
-    );
+    let file = claims_file(dir.path(), "gate", THETA_AMPLITUDE_FALLS);
     let out = dir.path().join("out");
     // The physics fails it, the paper's ODE holds it.
     solidpend()
