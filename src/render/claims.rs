@@ -315,6 +315,16 @@ fn figures(ledger: &Ledger) -> Vec<(String, String)> {
         .collect()
 }
 
+/// An unchecked statement and why, in one line.
+fn unchecked(u: &crate::claims::spec::Unchecked) -> String {
+    let at = u
+        .section
+        .as_deref()
+        .map(|x| format!(" (Section {x})"))
+        .unwrap_or_default();
+    format!("\"{}\"{at}: {}", u.text, u.why)
+}
+
 /// "paper-h50 (h = 50 m), paper-h200 (h = 200 m), ...".
 fn scenario_list(ledger: &Ledger) -> String {
     ledger
@@ -347,12 +357,7 @@ fn markdown(ledger: &Ledger, figs: &[(String, String)]) -> String {
     if !ledger.unchecked.is_empty() {
         s.push_str("\n## Not checked\n\n");
         for u in &ledger.unchecked {
-            let at = u
-                .section
-                .as_deref()
-                .map(|x| format!(" (Section {x})"))
-                .unwrap_or_default();
-            let _ = writeln!(s, "- \"{}\"{at}: {}", u.text, u.why);
+            let _ = writeln!(s, "- {}", unchecked(u));
         }
     }
     s.push_str("\n## Figures\n\n");
@@ -387,18 +392,7 @@ fn html(ledger: &Ledger, figs: &[(String, String)]) -> String {
     if !ledger.unchecked.is_empty() {
         s.push_str("<h2 id=\"not-checked\">Not checked</h2>\n<ul>\n");
         for u in &ledger.unchecked {
-            let at = u
-                .section
-                .as_deref()
-                .map(|x| format!(" (Section {x})"))
-                .unwrap_or_default();
-            let _ = writeln!(
-                s,
-                "<li>\"{}\"{}: {}</li>",
-                xml(&u.text),
-                xml(&at),
-                xml(&u.why)
-            );
+            let _ = writeln!(s, "<li>{}</li>", xml(&unchecked(u)));
         }
         s.push_str("</ul>\n");
     }

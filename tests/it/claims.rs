@@ -242,6 +242,18 @@ fn fail_on_exits_one_only_when_a_claim_fails_in_that_world() {
     }
 }
 
+/// `solidpend claims file --out out`, which must exit 2: its stderr.
+fn refused(file: &Path, out: &Path) -> String {
+    let assert = solidpend()
+        .arg("claims")
+        .arg(file)
+        .arg("--out")
+        .arg(out)
+        .assert()
+        .code(2);
+    String::from_utf8_lossy(&assert.get_output().stderr).into_owned()
+}
+
 #[test]
 fn malformed_claims_files_are_refused_naming_the_key() {
     let dir = tempfile::tempdir().unwrap();
@@ -329,14 +341,7 @@ fn malformed_claims_files_are_refused_naming_the_key() {
     for (i, (claims, fragment)) in cases.iter().enumerate() {
         let file = claims_file(dir.path(), &format!("bad{i}"), claims);
         let out = dir.path().join(format!("out{i}"));
-        let assert = solidpend()
-            .arg("claims")
-            .arg(&file)
-            .arg("--out")
-            .arg(&out)
-            .assert()
-            .code(2);
-        let err = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+        let err = refused(&file, &out);
         assert!(err.contains(&format!("bad{i}.toml")), "case {i}: {err}");
         assert!(
             err.contains(fragment),
@@ -370,15 +375,11 @@ fn malformed_claims_files_are_refused_naming_the_key() {
         let file = dir.path().join("top.toml");
         std::fs::write(&file, text).unwrap();
         let out = dir.path().join("out-top");
-        let assert = solidpend()
-            .arg("claims")
-            .arg(&file)
-            .arg("--out")
-            .arg(&out)
-            .assert()
-            .code(2);
-        let err = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
-        assert!(err.contains("top.toml") && err.contains(fragment), "want {fragment:?} in {err}");
+        let err = refused(&file, &out);
+        assert!(
+            err.contains("top.toml") && err.contains(fragment),
+            "want {fragment:?} in {err}"
+        );
         assert!(!out.exists());
     }
 }
