@@ -8,8 +8,8 @@ use thiserror::Error;
 /// these is returned.
 #[derive(Debug, Error)]
 pub enum InputError {
-    /// The file could not be read.
-    #[error("{file}: cannot read the scenario: {source}")]
+    /// The file (a scenario, sweep or claims file) could not be read.
+    #[error("{file}: cannot read it: {source}")]
     Read {
         file: String,
         #[source]

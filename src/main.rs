@@ -7,6 +7,12 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Output piped into a reader that stops early (`| head`) ends the process quietly, as
+    // for any Unix tool, instead of a panic in println!.
+    // SAFETY: restoring a signal's default disposition before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     // Large buffers (the reference's states, a study's coarse level: 32 bytes a sample) are
     // mapped and unmapped whole. Without a fixed threshold glibc raises it after the first
     // such buffer is freed and serves the next from a thread's arena, which keeps freed

@@ -446,3 +446,19 @@ fn shipped_path(name: &str) -> std::path::PathBuf {
         .join("scenarios")
         .join(format!("{name}.toml"))
 }
+
+#[test]
+fn output_into_a_closed_pipe_ends_quietly() {
+    // `solidpend explain | head -0`: the reader is gone before the first line is printed.
+    // Before, println! panicked on EPIPE ("failed printing to stdout: Broken pipe").
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("solidpend"))
+        .args(["explain", "--format", "json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
