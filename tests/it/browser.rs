@@ -42,8 +42,14 @@ fn chromium() -> PathBuf {
     path
 }
 
+/// One Chromium at a time: the animation check needs the browser's frames to run within its
+/// virtual-time budget, and three browsers beside the rest of the suite on two cores starved
+/// one of them in a CI run (plate-shape's clock still at t = 0 after 4 s of virtual time).
+static ONE_BROWSER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Runs Chromium on `page` with `args`; returns (stdout, stderr).
 fn run(page: &Path, args: &[String]) -> (String, String) {
+    let _turn = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
     let profile = tempfile::tempdir().unwrap();
     // To files, not pipes: the dumped DOM is larger than a pipe's buffer, and a child blocked
     // on a full pipe never exits.
