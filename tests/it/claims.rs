@@ -62,6 +62,7 @@ fn a_pure_cosine_has_its_amplitude_and_one_wave_per_period() {
     assert_eq!(measure::waves(&shifted), 7.0);
     // The relative error of 1.1 x against x is 0.1.
     let scaled: Vec<f64> = x.iter().map(|v| 1.1 * v).collect();
+    // To rounding: 1.1 x - x and its ratio to max |x| are a few ulps off 0.1.
     assert!((measure::relative_error(&scaled, &x) - 0.1).abs() < 1e-15);
 }
 
@@ -81,6 +82,7 @@ fn a_damped_oscillation_falls_and_the_trend_rule_says_so() {
     };
     let amplitudes: Vec<f64> = (0..3).map(|k| measure::amplitude(&window(k))).collect();
     for (k, a) in amplitudes.iter().enumerate() {
+        // To rounding: exp(-l t) at the window's first sample, where cos(w t) = 1 to an ulp.
         assert!((a - (-l * k as f64).exp()).abs() < 1e-15, "{k}: {a}");
     }
     assert!(measure::trend_holds(Trend::Decreasing, 0.0, &amplitudes));
@@ -134,7 +136,8 @@ trend = "decreasing"
             .collect()
     };
     // The table (measured before this code existed): max theta 1.78e-3, 4.78e-3,
-    // 5.58e-3 in the physics and 3.26e-2, 3.12e-2, 3.10e-2 in the paper's ODE, 3 digits.
+    // 5.58e-3 in the physics and 3.26e-2, 3.12e-2, 3.10e-2 in the paper's ODE, 3 digits: a
+    // match is within half a unit of the third digit, at most 0.5 % of the value.
     let close = |got: &[f64], want: [f64; 3]| {
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() <= 0.005 * w, "{got:?} vs {want:?}");
