@@ -19,11 +19,14 @@
 
 use serde::Serialize;
 
-use super::metrics::{self, ErrorMetrics};
+mod levels;
+
+use super::metrics::ErrorMetrics;
 use crate::error::SolveError;
 use crate::model::State;
 use crate::solvers::{self, Cost, Problem, Sample, Samples};
 use crate::spec::{SolverSpec, Tolerances};
+use levels::{AngleGap, LevelFold, Stored, replay};
 
 /// An angle error below this fraction of the angle amplitude is rounding: about 1e5 ulps of
 /// the response, far below any discretisation error of a solver worth studying (rk4 on the
@@ -108,9 +111,6 @@ pub struct Convergence {
 /// epsilon the controller only chases rounding.
 pub const TIGHTEST_RTOL: f64 = 1e-14;
 
-/// The extrapolation orders a study can use.
-const ORDERS: std::ops::RangeInclusive<u32> = 1..=8;
-
 /// The reference's own accuracy: the max theta/phi difference (rad) between its trajectory
 /// `states` (made with `spec`) and a rerun at 100x tighter tolerances.
 pub fn yardstick(
@@ -131,107 +131,6 @@ pub fn yardstick(
     };
     solvers::stream(&tight, problem, &mut gap)?;
     Ok(gap.gap)
-}
-
-/// max over the samples of |x - against| in theta and phi, rad, folded.
-struct AngleGap<'a> {
-    against: &'a [State],
-    gap: f64,
-}
-
-impl Samples for AngleGap<'_> {
-    fn push(&mut self, s: &Sample) {
-        self.gap = angle_gap(self.gap, &s.state, &self.against[s.k]);
-    }
-}
-
-fn angle_gap(m: f64, x: &State, y: &[f64]) -> f64 {
-    m.max((x[0] - y[0]).abs()).max((x[1] - y[1]).abs())
-}
-
-/// A stored level, kept only for its comparison with the next one run: whole states for the
-/// coarse level of the extrapolation, theta and phi for the others.
-enum Stored {
-    Full(Vec<State>),
-    Angles(Vec<[f64; 2]>),
-}
-
-impl Stored {
-    fn angles(&self, k: usize) -> [f64; 2] {
-        match self {
-            Stored::Full(v) => [v[k][0], v[k][1]],
-            Stored::Angles(v) => v[k],
-        }
-    }
-}
-
-/// The fold of one level: its angle error against the reference, its angle difference from a
-/// stored neighbour level, what it stores itself, and (for the finest level) the extrapolation
-/// against the stored coarse level at every candidate order, and a spill of its states.
-struct LevelFold<'a> {
-    reference: &'a [State],
-    neighbour: Option<&'a Stored>,
-    store: Option<Stored>,
-    error: f64,
-    difference: f64,
-    candidates: Option<(&'a [State], Vec<metrics::Accumulated>)>,
-    spill: Option<std::io::BufWriter<std::fs::File>>,
-    spill_error: Option<std::io::Error>,
-    tee: Option<&'a mut (dyn Samples + Send)>,
-}
-
-impl<'a> LevelFold<'a> {
-    fn new(reference: &'a [State]) -> LevelFold<'a> {
-        LevelFold {
-            reference,
-            neighbour: None,
-            store: None,
-            error: 0.0,
-            difference: 0.0,
-            candidates: None,
-            spill: None,
-            spill_error: None,
-            tee: None,
-        }
-    }
-}
-
-impl Samples for LevelFold<'_> {
-    fn push(&mut self, s: &Sample) {
-        let (k, x) = (s.k, &s.state);
-        self.error = angle_gap(self.error, x, &self.reference[k]);
-        if let Some(n) = self.neighbour {
-            self.difference = angle_gap(self.difference, x, &n.angles(k));
-        }
-        match self.store.as_mut() {
-            Some(Stored::Full(v)) => v.push(*x),
-            Some(Stored::Angles(v)) => v.push([x[0], x[1]]),
-            None => {}
-        }
-        if let Some((coarse, candidates)) = self.candidates.as_mut() {
-            for (p, c) in ORDERS.zip(candidates.iter_mut()) {
-                c.add(&extrapolate(&coarse[k], x, p), &self.reference[k]);
-            }
-        }
-        if let Some(w) = self.spill.as_mut()
-            && self.spill_error.is_none()
-        {
-            use std::io::Write as _;
-            let bytes: Vec<u8> = x.iter().flat_map(|v| v.to_le_bytes()).collect();
-            if let Err(e) = w.write_all(&bytes) {
-                self.spill_error = Some(e);
-            }
-        }
-        if let Some(tee) = self.tee.as_mut() {
-            tee.push(s);
-        }
-    }
-}
-
-/// x_f + (x_f - x_c) / (2^p - 1).
-fn extrapolate(coarse: &State, fine: &State, order: u32) -> State {
-    let factor = 1.0 / (2f64.powi(order as i32) - 1.0);
-    std::array::from_fn(|q| fine[q] + (fine[q] - coarse[q]) * factor)
 }
 
 /// What a study measured, before the reference's own accuracy decides what it means.
@@ -275,84 +174,68 @@ pub fn study(
         .expect("convergence studies take fixed-step solvers");
     assert!(levels >= 3, "a study takes at least three levels");
     let n = levels as usize;
+    let samples = problem.grid.n_samples();
     let substeps = match spec {
         SolverSpec::Engine(c) => Some(c.substeps),
         _ => None,
     };
     let dt = |k: usize| dt0 / 2f64.powi(k as i32);
     let at = |k: usize| spec.with_dt(dt(k)).expect("fixed-step");
-    let plain_base = |base: &mut (dyn Samples + Send)| solvers::stream(spec, problem, base);
-    // The coarse level, kept whole.
-    let mut fold = LevelFold::new(reference);
-    fold.store = Some(Stored::Full(Vec::with_capacity(problem.grid.n_samples())));
+    let failed = |id: &str, message: String| SolveError::Failed {
+        solver: id.to_string(),
+        t_s: 0.0,
+        message,
+    };
+    // (level, cost, error against the reference, difference from the next finer level)
+    let mut runs: Vec<(usize, Cost, f64, f64)> = Vec::with_capacity(n);
+    // The coarse level of the extrapolation, kept whole.
+    let mut fold = LevelFold::new(reference).storing(true, samples);
     let coarse_cost = match solvers::stream(&at(n - 2), problem, &mut fold) {
         Ok(c) => c,
-        Err(e) => return Ok((plain_base(base)?, Err(e))),
+        // The study fails; the main run is still made.
+        Err(e) => return Ok((solvers::stream(spec, problem, base)?, Err(e))),
     };
-    let (coarse_error, coarse) = (fold.error, fold.store.take().expect("stored"));
+    let coarse_error = fold.error;
+    let coarse = fold.stored().expect("stored");
     let Stored::Full(coarse_states) = &coarse else {
         unreachable!("stored whole")
     };
-    // (level, cost, error, difference from the next finer level)
-    type Run = (usize, Cost, f64, f64);
-    let mut coarser = || -> Result<(Vec<Run>, Result<Cost, SolveError>), SolveError> {
-        let mut runs = Vec::new();
-        let mut next: Option<Stored> = None;
-        for k in (1..n - 2).rev() {
-            let mut fold = LevelFold::new(reference);
-            fold.neighbour = Some(next.as_ref().unwrap_or(&coarse));
-            fold.store = Some(Stored::Angles(Vec::with_capacity(problem.grid.n_samples())));
-            let cost = solvers::stream(&at(k), problem, &mut fold)?;
-            runs.push((k, cost, fold.error, fold.difference));
-            next = fold.store.take();
+    // The coarser levels, finer first, each compared with the one run before it and kept as
+    // angles for the next; the last is the main run, whose samples go to `base`.
+    let mut next: Option<Stored> = None;
+    for k in (1..n - 2).rev() {
+        let mut fold = LevelFold::new(reference)
+            .against(next.as_ref().unwrap_or(&coarse))
+            .storing(false, samples);
+        match solvers::stream(&at(k), problem, &mut fold) {
+            Ok(cost) => runs.push((k, cost, fold.error, fold.difference)),
+            Err(e) => return Ok((solvers::stream(spec, problem, base)?, Err(e))),
         }
-        let mut fold = LevelFold::new(reference);
-        fold.neighbour = Some(next.as_ref().unwrap_or(&coarse));
-        fold.tee = Some(&mut *base);
-        let cost = solvers::stream(spec, problem, &mut fold);
-        if let Ok(c) = cost {
-            runs.push((0, c, fold.error, fold.difference));
-        }
-        Ok((runs, cost))
-    };
-    let mut scratch = extrapolation
-        .as_ref()
-        .and_then(|e| e.scratch.try_clone().ok());
-    let mut finest =
-        || -> Result<(Run, Vec<metrics::Accumulated>, Option<std::io::Error>), SolveError> {
-            let mut fold = LevelFold::new(reference);
-            fold.neighbour = Some(&coarse);
-            fold.candidates = Some((coarse_states, vec![metrics::Accumulated::default(); 8]));
-            fold.spill = scratch.take().map(std::io::BufWriter::new);
-            let cost = solvers::stream(&at(n - 1), problem, &mut fold)?;
-            let spill_error = match fold.spill.take().map(|w| w.into_inner()) {
-                Some(Err(e)) => Some(e.into_error()),
-                _ => fold.spill_error.take(),
-            };
-            let candidates = fold.candidates.take().expect("set").1;
-            Ok((
-                (n - 1, cost, fold.error, fold.difference),
-                candidates,
-                spill_error,
-            ))
-        };
-    // One after the other: a join here would let a waiting worker start another study (and
-    // hold a second coarse level); the studies themselves run in parallel.
-    let (coarser, finest) = (coarser(), finest());
-    // A level that fails fails the study; only the main run's own failure fails the run.
-    let (mut runs, base_cost) = match coarser {
-        Ok((runs, Ok(cost))) => (runs, cost),
-        Ok((_, Err(e))) => return Err(e),
-        Err(e) => return Ok((plain_base(base)?, Err(e))),
-    };
-    let (finest_run, candidates, spill_error) = match finest {
-        Ok(f) => f,
+        let stored = fold.stored();
+        drop(fold);
+        next = stored;
+    }
+    let mut fold = LevelFold::new(reference)
+        .against(next.as_ref().unwrap_or(&coarse))
+        .tee(base);
+    // The main run's own failure is the run's.
+    let base_cost = solvers::stream(spec, problem, &mut fold)?;
+    runs.push((0, base_cost, fold.error, fold.difference));
+    drop(fold);
+    drop(next);
+    // The finest level, against the coarse one; spilled when its extrapolation is written.
+    let scratch = extrapolation.as_ref().map(|e| &e.scratch);
+    let mut fold = LevelFold::new(reference)
+        .against(&coarse)
+        .extrapolating(coarse_states, scratch);
+    let finest_cost = match solvers::stream(&at(n - 1), problem, &mut fold) {
+        Ok(c) => c,
         Err(e) => return Ok((base_cost, Err(e))),
     };
-    // The difference of levels k and k + 1 is measured on whichever of them ran second: the
-    // coarser for the chain, the finest for the coarse level.
-    runs.push((n - 2, coarse_cost, coarse_error, finest_run.3));
-    runs.push((n - 1, finest_run.1, finest_run.2, f64::NAN));
+    // The difference of levels n - 2 and n - 1 is measured on the finest.
+    runs.push((n - 2, coarse_cost, coarse_error, fold.difference));
+    runs.push((n - 1, finest_cost, fold.error, f64::NAN));
+    let (candidates, spill_error) = fold.finish_extrapolation();
     runs.sort_by_key(|r| r.0);
     let mut out: Vec<Level> = Vec::with_capacity(n);
     for &(k, cost, error, _) in &runs {
@@ -365,40 +248,28 @@ pub fn study(
         });
     }
     let differences: Vec<f64> = runs[..n - 1].iter().map(|r| r.3).collect();
-    let self_order = {
-        let m = differences.len();
-        Some((differences[m - 2] / differences[m - 1]).log2())
-    }
-    .filter(|p| p.is_finite());
-    let n_samples = reference.len();
+    let self_order =
+        Some((differences[n - 3] / differences[n - 2]).log2()).filter(|p| p.is_finite());
     let extrapolated = self_order.filter(|&p| p >= 0.5).map(|p| {
         let order = p.round().clamp(1.0, 8.0) as u32;
-        let metrics = candidates[(order - 1) as usize].metrics(n_samples, amplitudes);
+        let metrics = candidates[(order - 1) as usize].metrics(reference.len(), amplitudes);
         Extrapolated {
             order,
             error: metrics.angle_error(),
             metrics,
         }
     });
-    if let (Some(e), Some(x)) = (extrapolation, &extrapolated) {
+    // The extrapolated trajectory, from the spill. Its failure fails the study, not the run.
+    if let (Some(e), Some(x)) = (&extrapolation, &extrapolated) {
         if let Some(err) = spill_error {
-            return Ok((
-                base_cost,
-                Err(SolveError::Failed {
-                    solver: spec.id().to_string(),
-                    t_s: 0.0,
-                    message: format!("its extrapolation could not be spilled to disk: {err}"),
-                }),
-            ));
+            let message = format!("its extrapolation could not be spilled to disk: {err}");
+            return Ok((base_cost, Err(failed(spec.id().as_str(), message))));
         }
-        if let Some(mut sink) = (e.open)() {
-            replay(e.scratch, coarse_states, x.order, problem.grid, &mut *sink).map_err(|err| {
-                SolveError::Failed {
-                    solver: spec.id().to_string(),
-                    t_s: 0.0,
-                    message: format!("its extrapolation could not be read back: {err}"),
-                }
-            })?;
+        if let Some(mut sink) = (e.open)()
+            && let Err(err) = replay(&e.scratch, coarse_states, x.order, problem.grid, &mut *sink)
+        {
+            let message = format!("its extrapolation could not be read back: {err}");
+            return Ok((base_cost, Err(failed(spec.id().as_str(), message))));
         }
     }
     Ok((
@@ -410,28 +281,6 @@ pub fn study(
             extrapolated,
         }),
     ))
-}
-
-/// Reads the finest level back from `scratch` and writes the extrapolation at `order` against
-/// `coarse` into `sink`.
-fn replay(
-    mut scratch: std::fs::File,
-    coarse: &[State],
-    order: u32,
-    grid: crate::spec::TimeGrid,
-    sink: &mut dyn Samples,
-) -> std::io::Result<()> {
-    use std::io::{Read as _, Seek as _};
-    scratch.seek(std::io::SeekFrom::Start(0))?;
-    let mut r = std::io::BufReader::new(scratch);
-    let mut buf = [0u8; 32];
-    for (k, c) in coarse.iter().enumerate() {
-        r.read_exact(&mut buf)?;
-        let fine: State =
-            std::array::from_fn(|q| f64::from_le_bytes(buf[8 * q..8 * q + 8].try_into().unwrap()));
-        sink.push(&Sample::bare(k, grid.time(k), extrapolate(c, &fine, order)));
-    }
-    Ok(())
 }
 
 /// The whole study, its main run's samples dropped: for callers that only want the levels.
