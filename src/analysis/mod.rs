@@ -79,6 +79,16 @@ impl SolverRun {
     pub fn id(&self) -> SolverId {
         self.spec.id()
     }
+
+    /// The run of `spec` that cost `cost`, from its fold (whose figure rows it takes).
+    fn folded(spec: &SolverSpec, cost: Cost, f: &mut fold::Folded) -> SolverRun {
+        SolverRun {
+            spec: *spec,
+            cost,
+            diagnostics: f.diagnostics,
+            shown: std::mem::take(&mut f.shown),
+        }
+    }
 }
 
 /// The reference's run and the states every other solver is measured against.
@@ -99,14 +109,9 @@ impl ReferenceRun {
     ) -> Result<ReferenceRun, SolveError> {
         let mut fold = Fold::reference(problem.params, problem.grid.n_samples(), tee);
         let cost = solvers::stream(spec, problem, &mut fold)?;
-        let f = fold.finish(None);
+        let mut f = fold.finish(None);
         Ok(ReferenceRun {
-            run: SolverRun {
-                spec: *spec,
-                cost,
-                diagnostics: f.diagnostics,
-                shown: f.shown,
-            },
+            run: SolverRun::folded(spec, cost, &mut f),
             states: f.states.expect("the reference keeps its states"),
             amplitudes: f.amplitudes,
         })
@@ -121,16 +126,8 @@ impl ReferenceRun {
     ) -> Result<(SolverRun, ErrorMetrics), SolveError> {
         let mut fold = self.fold(spec, problem, tee);
         let cost = solvers::stream(spec, problem, &mut fold)?;
-        let f = fold.finish(Some(&self.amplitudes));
-        Ok((
-            SolverRun {
-                spec: *spec,
-                cost,
-                diagnostics: f.diagnostics,
-                shown: f.shown,
-            },
-            f.error,
-        ))
+        let mut f = fold.finish(Some(&self.amplitudes));
+        Ok((SolverRun::folded(spec, cost, &mut f), f.error))
     }
 
     fn fold<'a>(
@@ -360,14 +357,9 @@ pub fn execute(
             }
             _ => (solvers::stream(spec, &problem, &mut fold)?, None),
         };
-        let f = fold.finish(Some(&amplitudes));
+        let mut f = fold.finish(Some(&amplitudes));
         Ok(TaskResult {
-            run: SolverRun {
-                spec: *spec,
-                cost,
-                diagnostics: f.diagnostics,
-                shown: f.shown,
-            },
+            run: SolverRun::folded(spec, cost, &mut f),
             error: f.error,
             companion: f.companion,
             study,

@@ -234,9 +234,9 @@ pub fn evaluate(file: ClaimsFile, on_scenario: &dyn Fn(&str)) -> Result<Ledger, 
         let groups = p.scenario.groups;
         let kept = Collect::default();
         let a = analysis::execute(p, &|_| {}, &kept)?;
+        // Every world and every `against` world (the reference among them when compared with).
         let trajectories = ids
             .iter()
-            .chain(std::iter::once(&SolverId::Reference))
             .map(|&id| {
                 let failed = a.failed.iter().find(|f| f.solver == id);
                 let t = match (failed, kept.trajectory(id.as_str())) {

@@ -212,13 +212,7 @@ pub fn read(path: &Path) -> Result<ClaimsFile, InputError> {
     let text = scenario::read_input(path)?;
     let raw: RawFile = scenario::from_toml(&text, &file)?;
     let f = file.as_str();
-    if raw.name.is_empty()
-        || raw.name.len() > MAX_NAME
-        || !raw
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-    {
+    if !is_name(&raw.name) {
         return Err(invalid(
             f,
             "name".into(),
@@ -281,14 +275,7 @@ pub fn read(path: &Path) -> Result<ClaimsFile, InputError> {
     }
     let mut claims: Vec<Claim> = Vec::new();
     for (i, c) in raw.claims.into_iter().enumerate() {
-        let key = |k: &str| format!("claim[{i}] ({}).{k}", c.id);
-        if c.id.is_empty()
-            || !c
-                .id
-                .chars()
-                .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_')
-            || c.id.len() > MAX_NAME
-        {
+        if !is_name(&c.id) {
             return Err(invalid(
                 f,
                 format!("claim[{i}].id"),
@@ -297,193 +284,10 @@ pub fn read(path: &Path) -> Result<ClaimsFile, InputError> {
             ));
         }
         if claims.iter().any(|d| d.id == c.id) {
-            return Err(invalid(f, key("id"), &c.id, "is used by another claim"));
+            let key = format!("claim[{i}] ({}).id", c.id);
+            return Err(invalid(f, key, &c.id, "is used by another claim"));
         }
-        let needs_quantity = matches!(
-            c.measure,
-            MeasureKind::Amplitude | MeasureKind::Waves | MeasureKind::Error
-        );
-        let quantity = match (needs_quantity, c.quantity) {
-            (true, Some(q)) => Some(q),
-            (true, None) => {
-                return Err(invalid(
-                    f,
-                    key("quantity"),
-                    "(missing)",
-                    &format!(
-                        "measure = \"{}\" needs a quantity: one of {}",
-                        c.measure,
-                        Quantity::VARIANTS.join(", ")
-                    ),
-                ));
-            }
-            (false, Some(q)) => {
-                return Err(invalid(
-                    f,
-                    key("quantity"),
-                    q,
-                    &format!(
-                        "measure = \"{}\" is not of one quantity: remove the key",
-                        c.measure
-                    ),
-                ));
-            }
-            (false, None) => None,
-        };
-        if let Some(a) = c.against
-            && c.measure != MeasureKind::Error
-        {
-            return Err(invalid(
-                f,
-                key("against"),
-                a,
-                "only measure = \"error\" compares with another world",
-            ));
-        }
-        if let Some(g) = c.group
-            && c.measure != MeasureKind::Group
-        {
-            return Err(invalid(
-                f,
-                key("group"),
-                g,
-                "only measure = \"group\" names a group",
-            ));
-        }
-        let measure = match c.measure {
-            MeasureKind::Amplitude => Measure::Amplitude {
-                quantity: quantity.expect("checked"),
-            },
-            MeasureKind::Waves => Measure::Waves {
-                quantity: quantity.expect("checked"),
-            },
-            MeasureKind::Error => {
-                let against = c.against.unwrap_or(SolverId::Reference);
-                for (s, sc) in &scenarios {
-                    if sc.find_solver(against).is_none() {
-                        return Err(invalid(
-                            f,
-                            key("against"),
-                            against,
-                            &format!("scenario {s} does not configure it"),
-                        ));
-                    }
-                }
-                Measure::Error {
-                    quantity: quantity.expect("checked"),
-                    against,
-                }
-            }
-            MeasureKind::Floquet => Measure::Floquet,
-            MeasureKind::Group => Measure::Group {
-                group: c.group.ok_or_else(|| {
-                    invalid(
-                        f,
-                        key("group"),
-                        "(missing)",
-                        &format!(
-                            "measure = \"group\" needs a group: one of {}",
-                            GroupName::VARIANTS.join(", ")
-                        ),
-                    )
-                })?,
-            },
-        };
-        let test = match (c.trend, c.bound) {
-            (Some(trend), None) => {
-                if scenarios.len() < 2 {
-                    return Err(invalid(
-                        f,
-                        key("trend"),
-                        trend,
-                        "a trend needs at least two scenarios",
-                    ));
-                }
-                let tolerance = match (trend, c.tolerance) {
-                    (Trend::Constant, None) => DEFAULT_TOLERANCE,
-                    (Trend::Constant, Some(t)) if t.is_finite() && t > 0.0 && t < 1.0 => t,
-                    (Trend::Constant, Some(t)) => {
-                        return Err(invalid(
-                            f,
-                            key("tolerance"),
-                            t,
-                            "must be in (0, 1): the allowed spread over the largest value",
-                        ));
-                    }
-                    (_, Some(t)) => {
-                        return Err(invalid(
-                            f,
-                            key("tolerance"),
-                            t,
-                            "only trend = \"constant\" takes a tolerance",
-                        ));
-                    }
-                    (_, None) => 0.0,
-                };
-                Test::Trend { trend, tolerance }
-            }
-            (None, Some(b)) => {
-                if let Some(t) = c.tolerance {
-                    return Err(invalid(
-                        f,
-                        key("tolerance"),
-                        t,
-                        "only trend = \"constant\" takes a tolerance",
-                    ));
-                }
-                for (k, v) in [("min", b.min), ("max", b.max)] {
-                    if let Some(v) = v
-                        && !v.is_finite()
-                    {
-                        return Err(invalid(f, key(&format!("bound.{k}")), v, "must be finite"));
-                    }
-                }
-                match (b.min, b.max) {
-                    (None, None) => {
-                        return Err(invalid(f, key("bound"), "{}", "needs min, max or both"));
-                    }
-                    (Some(lo), Some(hi)) if lo > hi => {
-                        return Err(invalid(
-                            f,
-                            key("bound"),
-                            format!("{{ min = {lo}, max = {hi} }}"),
-                            "min must not exceed max",
-                        ));
-                    }
-                    _ => {}
-                }
-                Test::Bound {
-                    min: b.min,
-                    max: b.max,
-                }
-            }
-            (Some(_), Some(_)) => {
-                return Err(invalid(
-                    f,
-                    key("trend"),
-                    "and bound",
-                    "a claim has a trend or a bound, not both",
-                ));
-            }
-            (None, None) => {
-                return Err(invalid(
-                    f,
-                    key("trend"),
-                    "(missing)",
-                    &format!(
-                        "a claim needs a trend ({}) or a bound ({{ min, max }})",
-                        Trend::VARIANTS.join(", ")
-                    ),
-                ));
-            }
-        };
-        claims.push(Claim {
-            id: c.id,
-            text: c.text,
-            section: c.section,
-            measure,
-            test,
-        });
+        claims.push(claim(f, i, c, &scenarios)?);
     }
     Ok(ClaimsFile {
         name: raw.name,
@@ -502,5 +306,222 @@ pub fn read(path: &Path) -> Result<ClaimsFile, InputError> {
                 why: u.why,
             })
             .collect(),
+    })
+}
+
+/// 1 to [`MAX_NAME`] letters, digits, '-' or '_': usable in a file name.
+fn is_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.len() <= MAX_NAME
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+}
+
+/// The `i`-th `[[claim]]` of file `f`, validated against its `scenarios` (all but its id,
+/// which the caller checks).
+fn claim(
+    f: &str,
+    i: usize,
+    c: RawClaim,
+    scenarios: &[(String, Scenario)],
+) -> Result<Claim, InputError> {
+    let key = |k: &str| format!("claim[{i}] ({}).{k}", c.id);
+    let needs_quantity = matches!(
+        c.measure,
+        MeasureKind::Amplitude | MeasureKind::Waves | MeasureKind::Error
+    );
+    let quantity = match (needs_quantity, c.quantity) {
+        (true, Some(q)) => Some(q),
+        (true, None) => {
+            return Err(invalid(
+                f,
+                key("quantity"),
+                "(missing)",
+                &format!(
+                    "measure = \"{}\" needs a quantity: one of {}",
+                    c.measure,
+                    Quantity::VARIANTS.join(", ")
+                ),
+            ));
+        }
+        (false, Some(q)) => {
+            return Err(invalid(
+                f,
+                key("quantity"),
+                q,
+                &format!(
+                    "measure = \"{}\" is not of one quantity: remove the key",
+                    c.measure
+                ),
+            ));
+        }
+        (false, None) => None,
+    };
+    if let Some(a) = c.against
+        && c.measure != MeasureKind::Error
+    {
+        return Err(invalid(
+            f,
+            key("against"),
+            a,
+            "only measure = \"error\" compares with another world",
+        ));
+    }
+    if let Some(g) = c.group
+        && c.measure != MeasureKind::Group
+    {
+        return Err(invalid(
+            f,
+            key("group"),
+            g,
+            "only measure = \"group\" names a group",
+        ));
+    }
+    let measure = match c.measure {
+        MeasureKind::Amplitude => Measure::Amplitude {
+            quantity: quantity.expect("checked"),
+        },
+        MeasureKind::Waves => Measure::Waves {
+            quantity: quantity.expect("checked"),
+        },
+        MeasureKind::Error => {
+            let against = c.against.unwrap_or(SolverId::Reference);
+            for (s, sc) in scenarios {
+                if sc.find_solver(against).is_none() {
+                    return Err(invalid(
+                        f,
+                        key("against"),
+                        against,
+                        &format!("scenario {s} does not configure it"),
+                    ));
+                }
+            }
+            Measure::Error {
+                quantity: quantity.expect("checked"),
+                against,
+            }
+        }
+        MeasureKind::Floquet => Measure::Floquet,
+        MeasureKind::Group => Measure::Group {
+            group: c.group.ok_or_else(|| {
+                invalid(
+                    f,
+                    key("group"),
+                    "(missing)",
+                    &format!(
+                        "measure = \"group\" needs a group: one of {}",
+                        GroupName::VARIANTS.join(", ")
+                    ),
+                )
+            })?,
+        },
+    };
+    let test = test(f, &key, c.trend, c.tolerance, c.bound, scenarios.len())?;
+    Ok(Claim {
+        id: c.id,
+        text: c.text,
+        section: c.section,
+        measure,
+        test,
+    })
+}
+
+/// A claim's test: its `trend` (with `tolerance`) or its `bound`, over `n_scenarios`; `key`
+/// names a key of the claim.
+fn test(
+    f: &str,
+    key: &dyn Fn(&str) -> String,
+    trend: Option<Trend>,
+    tolerance: Option<f64>,
+    bound: Option<RawBound>,
+    n_scenarios: usize,
+) -> Result<Test, InputError> {
+    Ok(match (trend, bound) {
+        (Some(trend), None) => {
+            if n_scenarios < 2 {
+                return Err(invalid(
+                    f,
+                    key("trend"),
+                    trend,
+                    "a trend needs at least two scenarios",
+                ));
+            }
+            let tolerance = match (trend, tolerance) {
+                (Trend::Constant, None) => DEFAULT_TOLERANCE,
+                (Trend::Constant, Some(t)) if t.is_finite() && t > 0.0 && t < 1.0 => t,
+                (Trend::Constant, Some(t)) => {
+                    return Err(invalid(
+                        f,
+                        key("tolerance"),
+                        t,
+                        "must be in (0, 1): the allowed spread over the largest value",
+                    ));
+                }
+                (_, Some(t)) => {
+                    return Err(invalid(
+                        f,
+                        key("tolerance"),
+                        t,
+                        "only trend = \"constant\" takes a tolerance",
+                    ));
+                }
+                (_, None) => 0.0,
+            };
+            Test::Trend { trend, tolerance }
+        }
+        (None, Some(b)) => {
+            if let Some(t) = tolerance {
+                return Err(invalid(
+                    f,
+                    key("tolerance"),
+                    t,
+                    "only trend = \"constant\" takes a tolerance",
+                ));
+            }
+            for (k, v) in [("min", b.min), ("max", b.max)] {
+                if let Some(v) = v
+                    && !v.is_finite()
+                {
+                    return Err(invalid(f, key(&format!("bound.{k}")), v, "must be finite"));
+                }
+            }
+            match (b.min, b.max) {
+                (None, None) => {
+                    return Err(invalid(f, key("bound"), "{}", "needs min, max or both"));
+                }
+                (Some(lo), Some(hi)) if lo > hi => {
+                    return Err(invalid(
+                        f,
+                        key("bound"),
+                        format!("{{ min = {lo}, max = {hi} }}"),
+                        "min must not exceed max",
+                    ));
+                }
+                _ => {}
+            }
+            Test::Bound {
+                min: b.min,
+                max: b.max,
+            }
+        }
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                f,
+                key("trend"),
+                "and bound",
+                "a claim has a trend or a bound, not both",
+            ));
+        }
+        (None, None) => {
+            return Err(invalid(
+                f,
+                key("trend"),
+                "(missing)",
+                &format!(
+                    "a claim needs a trend ({}) or a bound ({{ min, max }})",
+                    Trend::VARIANTS.join(", ")
+                ),
+            ));
+        }
     })
 }

@@ -163,21 +163,22 @@ pub fn headline(ledger: &Ledger) -> String {
     let per: Vec<String> = ledger
         .worlds
         .iter()
-        .map(|&w| {
+        .enumerate()
+        .map(|(i, &w)| {
             let (h, _, u) = ledger.count(w);
+            let verb = if i == 0 { " hold" } else { "" };
             let undecided = if u > 0 {
                 format!(" ({u} cannot be judged there)")
             } else {
                 String::new()
             };
-            format!("{h} in {}{undecided}", world_name(w))
+            format!("{h}{verb} in {}{undecided}", world_name(w))
         })
         .collect();
     let list = match per.len() {
         1 => per[0].clone(),
         n => format!("{} and {}", per[..n - 1].join(", "), per[n - 1]),
     };
-    let list = list.replacen(" in ", " hold in ", 1);
     format!(
         "Of the paper's {} checked claims, {list}.",
         ledger.judged.len()
