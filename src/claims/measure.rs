@@ -58,14 +58,28 @@ pub fn trend_holds(trend: Trend, tolerance: f64, values: &[f64]) -> bool {
     }
 }
 
-/// How `values` move, in words: "rises", "falls", "stays within 10 %" or "goes up and down".
+/// How `values` move, in words: "stays the same", "rises by 214 %", "falls by 4.9 %", "stays
+/// within 10 %" (`tolerance`) or "goes up and down". A strict trend is named before a small
+/// spread, as the trend rule judges it, with its size from the first value to the last, so
+/// that a rise of 1.9e-5 % does not read like one of 200 %.
 pub fn describe(values: &[f64], tolerance: f64) -> String {
-    if trend_holds(Trend::Constant, tolerance, values) && values.len() >= 2 {
-        format!("stays within {:.0} %", 100.0 * tolerance)
+    let by = || {
+        let (first, last) = (values[0], values[values.len() - 1]);
+        let p = 100.0 * ((last - first) / first).abs();
+        if p >= 0.1 {
+            format!("{p:.1} %")
+        } else {
+            format!("{p:.1e} %")
+        }
+    };
+    if values.windows(2).all(|w| w[0] == w[1]) {
+        "stays the same".into()
     } else if trend_holds(Trend::Increasing, 0.0, values) {
-        "rises".into()
+        format!("rises by {}", by())
     } else if trend_holds(Trend::Decreasing, 0.0, values) {
-        "falls".into()
+        format!("falls by {}", by())
+    } else if trend_holds(Trend::Constant, tolerance, values) {
+        format!("stays within {:.0} %", 100.0 * tolerance)
     } else {
         "goes up and down".into()
     }

@@ -386,3 +386,32 @@ fn malformed_claims_files_are_refused_naming_the_key() {
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn a_sentence_names_a_strict_trend_before_a_small_spread() {
+    // The paper's ODE's max |theta| falls by 5 % (3.26e-2 to 3.10e-2): it "falls", which is
+    // what the trend rule judges, though it also stays within 10 %.
+    assert_eq!(
+        measure::describe(&[3.26e-2, 3.12e-2, 3.10e-2], 0.1),
+        "falls by 4.9 %"
+    );
+    // (1.3 - 1) / 1 and (3.26e-2 - 3.10e-2) / 3.26e-2, to the one decimal shown.
+    assert_eq!(measure::describe(&[1.0, 1.2, 1.3], 0.1), "rises by 30.0 %");
+    // The printed series' max |theta|: 0.02631917552 to 0.02631918045, 1.87e-5 %.
+    assert_eq!(
+        measure::describe(&[0.02631917552, 0.02631918043, 0.02631918045], 0.1),
+        "rises by 1.9e-5 %"
+    );
+    assert_eq!(
+        measure::describe(&[10.5, 10.5, 10.5], 0.1),
+        "stays the same"
+    );
+    assert_eq!(
+        measure::describe(&[12.0, 10.0, 10.5], 0.2),
+        "stays within 20 %"
+    );
+    assert_eq!(
+        measure::describe(&[12.0, 10.0, 10.5], 0.1),
+        "goes up and down"
+    );
+}
