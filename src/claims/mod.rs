@@ -10,6 +10,7 @@
 //! count needs the run's mean first): the paper's runs are 1801 samples.
 
 pub mod measure;
+pub mod read;
 pub mod spec;
 
 use serde::Serialize;
@@ -23,7 +24,8 @@ use crate::solvers::paper_ode_consistent::ConsistentSystem;
 use crate::solvers::system::PaperSystem;
 use crate::spec::{SolverId, SolverKind};
 
-pub use spec::{Claim, ClaimsFile, Measure, Test, Trend, read};
+pub use read::read;
+pub use spec::{Claim, ClaimsFile, Measure, Test, Trend};
 
 /// One claim in one world: a value per scenario (`None` where the measure does not exist
 /// there, `note` says why), and whether the claim holds (`None`: not decidable in this world).
