@@ -88,7 +88,8 @@ impl Accumulated {
     }
 }
 
-/// max |quantity| over `states`, per quantity: the response amplitudes relative errors use.
+/// max |quantity| over whole `states`, per quantity (the analysis folds the same per sample;
+/// tests compare the two): the response amplitudes relative errors use.
 pub fn amplitudes(states: &[State]) -> [f64; 4] {
     states.iter().fold([0.0; 4], |mut m, x| {
         for (a, v) in m.iter_mut().zip(x) {
@@ -98,8 +99,9 @@ pub fn amplitudes(states: &[State]) -> [f64; 4] {
     })
 }
 
-/// The differences of `other` against `reference`, both on the same grid; `amplitudes` are
-/// the reference's.
+/// The differences of `other` against `reference`, both whole on the same grid; `amplitudes`
+/// are the reference's. The analysis accumulates the same per sample ([`Accumulated`]); tests
+/// compare the two.
 pub fn against(reference: &[State], other: &[State], amplitudes: &[f64; 4]) -> ErrorMetrics {
     debug_assert_eq!(reference.len(), other.len());
     let n = reference.len() as f64;

@@ -5,7 +5,7 @@
 
 use std::io::Write;
 
-use crate::solvers::{Sample, Samples, Trajectory};
+use crate::solvers::{Sample, Samples};
 use crate::spec::Quantity;
 
 /// A [`Samples`] sink writing one CSV row per sample into `W`; the header (which diagnostic
@@ -88,23 +88,4 @@ impl<W: Write> Samples for Csv<W> {
             self.error = Some(e);
         }
     }
-}
-
-/// The CSV bytes of a whole `trajectory`.
-pub fn render(trajectory: &Trajectory) -> Vec<u8> {
-    let mut csv = Csv::new(Vec::new());
-    let d = &trajectory.diagnostics;
-    for (k, (&t, &state)) in trajectory.t.iter().zip(&trajectory.states).enumerate() {
-        let at = |c: &Option<Vec<f64>>| c.as_ref().map(|v| v[k]);
-        csv.push(&Sample {
-            k,
-            t,
-            state,
-            tension: at(&d.tension),
-            energy_residual: at(&d.energy_residual),
-            drift: at(&d.drift),
-            slack: d.slack.as_ref().map(|v| v[k]),
-        });
-    }
-    csv.finish().expect("writing to memory cannot fail")
 }

@@ -66,12 +66,12 @@ pub struct Cost {
     pub rhs_evals: Option<u64>,
 }
 
-/// Per-sample diagnostics a solver provides beside its states (absent: `None`), each on the
-/// trajectory's sample grid.
+/// A [`Trajectory`]'s diagnostics, the columns of its [`Sample`]s' (absent: `None`), each on
+/// the trajectory's sample grid.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Diagnostics {
-    /// The exact model's string tension at each sampled state, N (negative: a real string
-    /// would be slack).
+    /// The string tension, N: the exact model's for the ODE solvers, the joint's for the
+    /// engine (negative: a real string would be slack).
     pub tension: Option<Vec<f64>>,
     /// E(t) - E(0) - W(t), J, with W the work the anchor has done along this trajectory.
     pub energy_residual: Option<Vec<f64>>,
@@ -79,28 +79,6 @@ pub struct Diagnostics {
     pub drift: Option<Vec<f64>>,
     /// Whether the engine's rope carried no force in the step that ended at the sample.
     pub slack: Option<Vec<bool>>,
-}
-
-impl Diagnostics {
-    /// The present diagnostics as (CSV column name, unit, values), in a fixed order; `slack`
-    /// is written as 0/1.
-    pub fn columns(&self) -> Vec<(&'static str, &'static str, Vec<f64>)> {
-        let mut out = Vec::new();
-        let mut push = |name, unit, v: &Option<Vec<f64>>| {
-            if let Some(v) = v {
-                out.push((name, unit, v.clone()));
-            }
-        };
-        push("tension", "N", &self.tension);
-        push("energy_residual", "J", &self.energy_residual);
-        push("drift", "m", &self.drift);
-        let slack = self
-            .slack
-            .as_ref()
-            .map(|s| s.iter().map(|&b| f64::from(u8::from(b))).collect());
-        push("slack", "1", &slack);
-        out
-    }
 }
 
 /// One sample of a solver's output: the state at sample `k` of the grid (time `t`) and the

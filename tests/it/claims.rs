@@ -191,15 +191,17 @@ fn fail_on_exits_one_only_when_a_claim_fails_in_that_world() {
     let dir = tempfile::tempdir().unwrap();
     let file = claims_file(dir.path(), "gate", THETA_AMPLITUDE_FALLS);
     let out = dir.path().join("out");
+    let claims = |extra: &[&str]| {
+        solidpend()
+            .arg("claims")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .args(extra)
+            .assert()
+    };
     // The physics fails it, the paper's ODE holds it.
-    solidpend()
-        .args(["claims"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .args(["--fail-on", "reference"])
-        .assert()
-        .code(1);
+    claims(&["--fail-on", "reference"]).code(1);
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("claims-gate/claims.json")).unwrap())
             .unwrap();
@@ -214,30 +216,10 @@ fn fail_on_exits_one_only_when_a_claim_fails_in_that_world() {
             .len(),
         3
     );
-    solidpend()
-        .args(["claims"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .args(["--fail-on", "paper-ode"])
-        .assert()
-        .code(0);
-    solidpend()
-        .args(["claims"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(0);
+    claims(&["--fail-on", "paper-ode"]).code(0);
+    claims(&[]).code(0);
     // A world the file does not judge is a bad argument.
-    let assert = solidpend()
-        .args(["claims"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .args(["--fail-on", "rk4"])
-        .assert()
-        .code(2);
+    let assert = claims(&["--fail-on", "rk4"]).code(2);
     let err = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
     assert!(err.contains("--fail-on rk4"), "{err}");
     for f in ["claims.md", "claims.html", "theta-amplitude-falls.svg"] {
