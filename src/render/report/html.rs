@@ -208,6 +208,22 @@ const ANIMATION_JS: &str = r#"(function () {
     var c = Math.cos(ph), s = Math.sin(ph);
     return px(v, o2[0] + c * q[0] - s * q[1], o2[1] + s * q[0] + c * q[1]);
   }
+  // The part of the segment p-q inside the rectangle r = [x0, x1, y0, y1] (Liang-Barsky), or
+  // null; its ends are p and q themselves where they are inside. The body is stroked only
+  // where a view can show it: the flywheel, 2000 times the string's length, spans 10^5 px in
+  // the zoomed view, and Chromium took minutes a frame to stroke that outline dashed.
+  function clipSeg(p, q, r) {
+    var t0 = 0, t1 = 1, dx = q[0] - p[0], dy = q[1] - p[1];
+    var lim = [[-dx, p[0] - r[0]], [dx, r[1] - p[0]], [-dy, p[1] - r[2]], [dy, r[3] - p[1]]];
+    for (var i = 0; i < 4; i++) {
+      var a = lim[i][0], b = lim[i][1];
+      if (a === 0) { if (b < 0) { return null; } continue; }
+      var u = b / a;
+      if (a < 0) { if (u > t1) { return null; } if (u > t0) { t0 = u; } }
+      else { if (u < t0) { return null; } if (u < t1) { t1 = u; } }
+    }
+    return [t0 === 0 ? p : [p[0] + t0 * dx, p[1] + t0 * dy], t1 === 1 ? q : [p[0] + t1 * dx, p[1] + t1 * dy]];
+  }
   function draw() {
     ctx.clearRect(0, 0, cv.width, cv.height);
     ctx.save(); ctx.strokeStyle = '#ccc'; ctx.beginPath(); ctx.moveTo(half, 0); ctx.lineTo(half, cv.height); ctx.stroke(); ctx.restore();
@@ -227,9 +243,14 @@ const ANIMATION_JS: &str = r#"(function () {
         var a = px(v, x1, y1), b = px(v, o2[0], o2[1]);
         ctx.strokeStyle = s.colour; ctx.lineWidth = s.width; ctx.setLineDash(s.dash);
         ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
-        D.body.forEach(function (q, j) {
-          var p = place(v, o2, ph, q);
-          if (j === 0) { ctx.moveTo(p[0], p[1]); } else { ctx.lineTo(p[0], p[1]); }
+        var box = [v.x0 - 10, v.x0 + half + 10, -10, cv.height + 10], prev = null, pen = null;
+        D.body.forEach(function (q) {
+          var p = place(v, o2, ph, q), c = prev && clipSeg(prev, p, box);
+          if (c) {
+            if (c[0] !== pen) { ctx.moveTo(c[0][0], c[0][1]); }
+            ctx.lineTo(c[1][0], c[1][1]); pen = c[1];
+          }
+          prev = p;
         });
         ctx.stroke();
       });
