@@ -1,5 +1,6 @@
-//! The reports in a real browser: headless Chromium (Debian's package; `.ci/run` installs it
-//! when it is missing) loads each committed paper report and a freshly written one, runs its
+//! The reports in a real browser: headless Chromium (Debian's package, which these tests
+//! install themselves when it is missing: see [`chromium`]) loads each committed paper report
+//! and a freshly written one, runs its
 //! script for four seconds of virtual time, and the test fails on any console message (an
 //! error, a failed load), on an animation clock that did not advance, or on a missing section.
 //! A screenshot of each report is kept under `target/browser/` as a CI artifact.
@@ -26,20 +27,82 @@ const FLAGS: &[&str] = &[
     "--disable-frame-rate-limit",
 ];
 
-/// A Chromium run that exits by itself is waited for this long, then killed by its pid.
+/// A Chromium run that exits by itself is waited for this long, then killed (its process
+/// group, by id). A report loads in 3 to 8 s here, also under a load of 10 on two cores.
 const PATIENCE: Duration = Duration::from_secs(90);
 
+/// Where Chromium is. When it is missing, Debian's package is installed first (once per test
+/// process, called under [`ONE_BROWSER`] so no two tests race to install it), so that the
+/// README's test command passes on a fresh machine by itself: as root (CI and these machines)
+/// with `apt-get` on the PATH, unless `SOLIDPEND_NO_INSTALL` is set. Otherwise the test fails
+/// and says how to provide one; it never skips, since a skipped browser test would pass a
+/// report nobody has looked at.
 fn chromium() -> PathBuf {
-    let path = std::env::var_os("CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
-    assert!(
-        path.is_file(),
-        "no Chromium at {}: install Debian's package (apt-get install chromium; .ci/run does) \
-         or set CHROMIUM",
+    static FOUND: std::sync::OnceLock<Result<PathBuf, String>> = std::sync::OnceLock::new();
+    FOUND
+        .get_or_init(provision)
+        .clone()
+        .unwrap_or_else(|why| panic!("{why}"))
+}
+
+fn provision() -> Result<PathBuf, String> {
+    if let Some(path) = std::env::var_os("CHROMIUM").map(PathBuf::from) {
+        return if path.is_file() {
+            Ok(path)
+        } else {
+            Err(format!("CHROMIUM={} is not a file", path.display()))
+        };
+    }
+    let path = PathBuf::from("/usr/bin/chromium");
+    if path.is_file() {
+        return Ok(path);
+    }
+    let how = "install Debian's package (apt-get install chromium) or set CHROMIUM to a binary";
+    if std::env::var_os("SOLIDPEND_NO_INSTALL").is_some() {
+        return Err(format!(
+            "no Chromium at {} and SOLIDPEND_NO_INSTALL is set: {how}",
+            path.display()
+        ));
+    }
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    if unsafe { libc::geteuid() } != 0 {
+        return Err(format!(
+            "no Chromium at {}, and only root may install it here: {how}",
+            path.display()
+        ));
+    }
+    eprintln!(
+        "browser tests: no Chromium at {}; installing Debian's package",
         path.display()
     );
-    path
+    // apt waits up to five minutes for another apt or dpkg holding its lock instead of failing.
+    let apt = |args: &[&str]| {
+        let status = Command::new("apt-get")
+            .args(["-o", "DPkg::Lock::Timeout=300", "-qq"])
+            .args(args)
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .stdout(Stdio::null())
+            .status()
+            .map_err(|e| format!("cannot run apt-get ({e}): {how}"))?;
+        if status.success() {
+            Ok(())
+        } else {
+            Err(format!(
+                "apt-get {} failed ({status}): {how}",
+                args.join(" ")
+            ))
+        }
+    };
+    apt(&["update"])?;
+    apt(&["install", "-y", "chromium"])?;
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(format!(
+            "apt-get installed chromium, yet {} is missing",
+            path.display()
+        ))
+    }
 }
 
 /// One Chromium at a time: the animation check needs the browser's frames to run within its
@@ -50,11 +113,18 @@ static ONE_BROWSER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 /// Runs Chromium on `page` with `args`; returns (stdout, stderr).
 fn run(page: &Path, args: &[String]) -> (String, String) {
     let _turn = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
+    attempt_run(&chromium(), page, args)
+        .unwrap_or_else(|| panic!("Chromium did not finish {} in {PATIENCE:?}", page.display()))
+}
+
+/// One Chromium run in a fresh profile; `None` when it outlasted [`PATIENCE`] and was killed.
+fn attempt_run(chromium: &Path, page: &Path, args: &[String]) -> Option<(String, String)> {
+    use std::os::unix::process::CommandExt as _;
     let profile = tempfile::tempdir().unwrap();
     // To files, not pipes: the dumped DOM is larger than a pipe's buffer, and a child blocked
     // on a full pipe never exits.
     let (out, err) = (profile.path().join("stdout"), profile.path().join("stderr"));
-    let mut child = Command::new(chromium())
+    let mut child = Command::new(chromium)
         .args(FLAGS)
         .arg(format!(
             "--user-data-dir={}",
@@ -64,19 +134,24 @@ fn run(page: &Path, args: &[String]) -> (String, String) {
         .arg(format!("file://{}", page.display()))
         .stdout(Stdio::from(std::fs::File::create(&out).unwrap()))
         .stderr(Stdio::from(std::fs::File::create(&err).unwrap()))
+        // Its own process group, so that its renderer and GPU processes are stopped with it.
+        .process_group(0)
         .spawn()
         .unwrap();
     let start = Instant::now();
     while child.try_wait().unwrap().is_none() {
         if start.elapsed() > PATIENCE {
-            // Stopped by its own pid, never by name.
-            child.kill().unwrap();
-            panic!("Chromium did not finish {} in {PATIENCE:?}", page.display());
+            // Stopped by its process group's id (the browser's pid), never by name.
+            let group = i32::try_from(child.id()).expect("a pid fits in i32");
+            // SAFETY: kill has no memory preconditions; the group is the child's own.
+            unsafe { libc::kill(-group, libc::SIGKILL) };
+            child.wait().unwrap();
+            return None;
         }
         std::thread::sleep(Duration::from_millis(50));
     }
     let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
-    (read(&out), read(&err))
+    Some((read(&out), read(&err)))
 }
 
 /// The DOM of `page` after loading, which must have logged nothing to the console.
