@@ -44,6 +44,11 @@ pub enum InputError {
     /// solver the scenario does not configure).
     #[error("{message}")]
     Argument { message: String },
+    /// An output place that cannot be written as asked (a folder of another kind or of the
+    /// user's, a link, a FIFO where a file goes, a name too long): `problem` says what stands
+    /// there and what to do.
+    #[error("{path}: {problem}")]
+    Folder { path: String, problem: String },
 }
 
 /// A solver that failed while running a valid scenario.
@@ -64,4 +69,15 @@ pub struct OutputError {
     pub path: String,
     #[source]
     pub source: std::io::Error,
+}
+
+impl InputError {
+    /// An output place that a command refuses to write (exit code 2, before any work): what
+    /// stands there and what to do.
+    pub fn folder(path: &std::path::Path, problem: impl Into<String>) -> InputError {
+        InputError::Folder {
+            path: path.display().to_string(),
+            problem: problem.into(),
+        }
+    }
 }

@@ -1,5 +1,6 @@
 //! The `solidpend` binary: parses the command line, runs the command, and maps errors to exit
-//! codes (0 success, 1 run-time failure, 2 bad input). All the work is in the library and in
+//! codes (0 success, 1 run-time failure, 2 bad input; 130 and 143 after SIGINT and SIGTERM,
+//! their partial outputs removed). All the work is in the library and in
 //! [`cli`].
 
 mod cli;
@@ -21,6 +22,12 @@ fn main() -> ExitCode {
     #[cfg(target_env = "gnu")]
     unsafe {
         libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
+    // SIGINT and SIGTERM remove the staging folders and partial files, then exit 130 / 143.
+    if let Err(e) = solidpend::output::on_signals() {
+        eprintln!(
+            "warning: cannot handle SIGINT and SIGTERM ({e}); an interrupted run may leave staging entries, removed by the next run"
+        );
     }
     match cli::main() {
         Ok(()) => ExitCode::SUCCESS,

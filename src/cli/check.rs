@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use solidpend::analysis::{self, Analysis, CheckResult, Prepared};
 use solidpend::convergence::StudyError;
-use solidpend::output;
+use solidpend::output::{self, Kind};
 use solidpend::render::{self, tables};
 use solidpend::scenario::Scenario;
 use solidpend::spec::SolverId;
@@ -23,6 +23,7 @@ fn check_junit(path: &Path, scenarios: &[PathBuf]) -> Result<(), CliError> {
     if path.is_dir() {
         return refuse("is a folder; give the XML file's name");
     }
+    output::check_names(path)?;
     let parent = path.parent().unwrap_or(Path::new("."));
     super::check_writable(parent, "--junit's folder")?;
     let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
@@ -115,20 +116,33 @@ pub(super) fn convergence_command(
     format: Format,
 ) -> Result<(), CliError> {
     super::check_writable(out, "--out")?;
+    output::check_names(out)?;
     let scenario = Scenario::load(path)?;
+    let name = scenario.name.clone();
+    // Beside the scenario's folder, never in it: `run` replaces DIR/<name>/ whole and would
+    // delete them. One file per solver and plot, so studies of several solvers coexist in a
+    // folder of its own kind; anything else at its place is refused before the study runs.
+    let dir = out.join(format!("{name}-convergence"));
+    output::check_folder(&dir, Kind::Convergence, &[path])?;
+    // The names `render::convergence::figures` gives its two plots.
+    let plot_names: Vec<String> = ["convergence.svg", "work-precision.svg"]
+        .iter()
+        .map(|f| format!("{solver}-{f}"))
+        .collect();
+    output::check_files(
+        &dir,
+        &plot_names.iter().map(String::as_str).collect::<Vec<_>>(),
+    )?;
     let prepared = analysis::prepare(scenario, Some(&[]))?;
     let study = solidpend::convergence::study(&prepared, solver, levels).map_err(|e| match e {
         StudyError::Input(e) => CliError::Input(e),
         StudyError::Solve(e) => CliError::Solve(e),
     })?;
-    let name = prepared.scenario.name.clone();
-    // Beside the scenario's folder, never in it: `run` replaces DIR/<name>/ whole and would
-    // delete them. One file per solver and plot, so studies of several solvers coexist.
-    let dir = out.join(format!("{name}-convergence"));
     let files: Vec<(String, Vec<u8>)> = render::convergence::figures(&study)
         .into_iter()
         .map(|(f, bytes)| (format!("{solver}-{f}"), bytes))
         .collect();
+    output::ensure_folder(&dir, Kind::Convergence, &[])?;
     for (file, bytes) in &files {
         output::write_file(&dir.join(file), bytes)?;
     }

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use solidpend::claims::{self, ClaimsError};
 use solidpend::error::InputError;
+use solidpend::output::Kind;
 use solidpend::render::claims::{headline, sentence, world_name};
 use solidpend::spec::SolverId;
 use solidpend::{output, render};
@@ -39,6 +40,16 @@ pub(super) fn claims_command(
         }
         .into());
     }
+    // The ledger's folder is replaced only if it is a ledger holding none of the inputs.
+    let folder = out.join(format!("claims-{}", spec.name));
+    let inputs: Vec<&Path> = std::iter::once(file)
+        .chain(
+            spec.scenarios
+                .iter()
+                .map(|(_, s)| Path::new(s.source.as_str())),
+        )
+        .collect();
+    output::check_folder(&folder, Kind::Claims, &inputs)?;
     let progress = Progress::new(spec.scenarios.len() as u64);
     let ledger = pool
         .install(|| claims::evaluate(spec, &|name| progress.start(name, "claims")))
@@ -50,6 +61,7 @@ pub(super) fn claims_command(
     let dir = output::write_scenario(
         out,
         &format!("claims-{}", ledger.name),
+        Kind::Claims,
         &render::claims::files(&ledger),
     )?;
     match format {

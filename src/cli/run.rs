@@ -1,13 +1,14 @@
 //! `solidpend run`: run every scenario's solvers, write its folder, print a summary table.
 
 use std::io::BufWriter;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use serde_json::json;
 
 use solidpend::analysis::{self, Prepared, Streams};
 use solidpend::error::OutputError;
+use solidpend::output::Kind;
 use solidpend::render::csv::Csv;
 use solidpend::solvers::{Sample, Samples};
 use solidpend::spec::SolverId;
@@ -38,6 +39,12 @@ pub(super) fn run_command(
             analysis::prepare(s, selection)
         })
         .collect::<Result<Vec<Prepared>, _>>()?;
+    // Each folder is replaced only if it is a run report that holds none of the inputs.
+    output::check_names(out)?;
+    for p in &prepared {
+        let inputs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
+        output::check_folder(&out.join(&p.scenario.name), Kind::RunReport, &inputs)?;
+    }
     let now = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
@@ -51,7 +58,7 @@ pub(super) fn run_command(
     for p in prepared {
         let name = p.scenario.name.clone();
         // The CSVs are written into the staging folder as the solvers run; the rest after.
-        let staging = output::Staging::begin(out, &name)?;
+        let staging = output::Staging::begin(out, &name, Kind::RunReport)?;
         let streams = Folder {
             staging: &staging,
             target: out.join(&name),

@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use solidpend::error::{InputError, OutputError};
-use solidpend::output::{self, Journal};
+use solidpend::output::{self, Journal, JournalLock, Kind};
 use solidpend::render;
 use solidpend::sweep::{self, Plan, Record, Row, Shard, Timing, rows};
 
@@ -142,6 +142,76 @@ fn kept_timings(path: &Path, done: &BTreeSet<usize>) -> Result<Vec<Timing>, CliE
         .collect())
 }
 
+/// The files of a sweep's folder that a command reads or replaces, besides the journals.
+const FOLDER_FILES: [&str; 6] = [
+    RECORD,
+    "points.csv",
+    "timing.csv",
+    "summary.json",
+    "report.md",
+    "report.html",
+];
+
+/// Refuses, before any work, a FIFO, device or folder where a sweep's file goes, and anything
+/// but a folder at `shards/`.
+fn check_folder_files(folder: &Path, journals: &[&Path]) -> Result<(), CliError> {
+    output::check_files(folder, &FOLDER_FILES)?;
+    let shards = folder.join("shards");
+    if let Ok(m) = std::fs::symlink_metadata(&shards)
+        && !m.is_dir()
+    {
+        return Err(InputError::folder(
+            &shards,
+            "is not a folder; move it aside or use another --out",
+        )
+        .into());
+    }
+    for j in journals {
+        let dir = j.parent().unwrap_or(folder);
+        let name = j.file_name().map(|n| n.to_string_lossy().into_owned());
+        output::check_files(dir, &[name.as_deref().unwrap_or_default()])?;
+    }
+    Ok(())
+}
+
+/// Checks and opens the sweep's folder, before any work: it must be nothing yet or a sweep
+/// folder (its marker) holding none of `inputs`, started by this same sweep if it has a
+/// record. A new folder appears whole with its marker and record (one rename), so shards
+/// starting side by side find one record. Then the journal's lock is taken (another sweep
+/// journaling there is refused at once), stale partial files of killed writers are removed,
+/// and a folder without a record (a committed report) gets this sweep's, created once.
+/// `Ok((true, _))` when rows journaled by this same sweep may be kept.
+fn open_folder(
+    folder: &Path,
+    plan: &Plan,
+    inputs: &[&Path],
+    journal: &Path,
+    timing: &Path,
+) -> Result<(bool, JournalLock), CliError> {
+    if output::check_folder(folder, Kind::Sweep, inputs)? {
+        check_folder_files(folder, &[journal, timing])?;
+        check_record(folder, plan)?;
+    }
+    let record = serde_json::to_vec_pretty(&plan.record).expect("serializable");
+    output::ensure_folder(folder, Kind::Sweep, &[(RECORD.to_string(), record.clone())])?;
+    let dir = journal.parent().unwrap_or(folder);
+    std::fs::create_dir_all(dir).map_err(|source| OutputError {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let lock = JournalLock::try_take(journal)?;
+    output::clean_stale(folder);
+    if dir != folder {
+        output::clean_stale(dir);
+    }
+    let resumed = check_record(folder, plan)?;
+    if !resumed && !output::create_file_once(&folder.join(RECORD), &record)? {
+        // Another shard recorded it first: it must be this same sweep.
+        check_record(folder, plan)?;
+    }
+    Ok((resumed, lock))
+}
+
 pub(super) fn sweep_command(
     path: &Path,
     out: &Path,
@@ -152,10 +222,12 @@ pub(super) fn sweep_command(
     let shard = shard(shard_arg)?;
     let pool = super::pool(jobs)?;
     super::check_writable(out, "--out")?;
+    output::check_names(out)?;
     let plan = sweep::plan(sweep::read(path)?)?;
     let folder = out.join(&plan.sweep.name);
-    let resumed = check_record(&folder, &plan)?;
     let (points_path, timing_path) = journal_paths(&folder, shard);
+    let inputs = [path, Path::new(plan.record.base_file.as_str())];
+    let (resumed, _lock) = open_folder(&folder, &plan, &inputs, &points_path, &timing_path)?;
     // Rows are kept only from a folder this same sweep started: without its record, a journal
     // there may come from anything (an older build's committed report, say) and is replaced.
     let kept = if resumed {
@@ -165,11 +237,6 @@ pub(super) fn sweep_command(
     };
     let done: BTreeSet<usize> = kept.iter().map(|r| r.point).collect();
     let timings = kept_timings(&timing_path, &done)?;
-    // Everything is checked; from here on, files are written.
-    if !resumed {
-        let record = serde_json::to_vec_pretty(&plan.record).expect("serializable");
-        output::write_file(&folder.join(RECORD), &record)?;
-    }
     let mut head = rows::header_line(&plan.sweep);
     head.extend(rows::encode(&plan.sweep, &kept));
     let journal = Journal::start(&points_path, &head)?;
@@ -284,6 +351,10 @@ pub(super) fn merge_command(
     let (plan, folder) = if target.is_file() {
         let plan = sweep::plan(sweep::read(target)?)?;
         let folder = out.unwrap_or(Path::new("reports")).join(&plan.sweep.name);
+        let inputs = [target, Path::new(plan.record.base_file.as_str())];
+        if output::check_folder(&folder, Kind::Sweep, &inputs)? {
+            check_folder_files(&folder, &[])?;
+        }
         if !check_record(&folder, &plan)? {
             return Err(argument(format!(
                 "{}: no sweep was started there ({RECORD} is missing); run the shards first",
@@ -297,6 +368,16 @@ pub(super) fn merge_command(
                 "sweep-merge FOLDER takes no --out: the folder is where the shards are".into(),
             ));
         }
+        if std::fs::symlink_metadata(target).is_ok_and(|m| !m.is_dir() && !m.is_symlink()) {
+            return Err(InputError::folder(
+                target,
+                "is neither a sweep folder nor a sweep file (a regular .toml file)",
+            )
+            .into());
+        }
+        if output::check_folder(target, Kind::Sweep, &[])? {
+            check_folder_files(target, &[])?;
+        }
         let path = target.join(RECORD);
         let bytes = output::read_if_exists(&path)?.ok_or_else(|| {
             argument(format!(
@@ -308,6 +389,9 @@ pub(super) fn merge_command(
             .map_err(|e| argument(format!("{}: not a sweep record ({e})", path.display())))?;
         (sweep::plan(record)?, target.to_path_buf())
     };
+    // The merge writes points.csv: no whole sweep or other merge may journal there meanwhile.
+    let _lock = JournalLock::try_take(&folder.join("points.csv"))?;
+    output::clean_stale(&folder);
     let dir = folder.join("shards");
     let mut shards: Vec<(usize, usize)> = Vec::new();
     let entries = std::fs::read_dir(&dir).map_err(|e| {

@@ -262,3 +262,82 @@ rk4 = { theta = { max = 0.1, metric = "relative" } }
     );
     assert!(!text.contains("NaN") && !text.contains("n/a"), "{text}");
 }
+
+/// Defect 14: output-side problems were found late, with exit 1 after the work: `sweep.json`
+/// or `points.csv` a folder, `sweep-merge /dev/null`, an `--out` with a 300-byte component
+/// (leaving a chain of empty folders above it). Each is refused with exit 2 before any work,
+/// nothing written.
+#[test]
+fn output_places_that_cannot_be_written_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = crate::output::small_sweep(dir.path(), "odd");
+    let out = dir.path().join("out");
+    let folder = out.join("odd");
+    for file in ["sweep.json", "points.csv"] {
+        let _ = std::fs::remove_dir_all(&out);
+        solidpend()
+            .arg("sweep")
+            .arg(&sweep)
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .success();
+        std::fs::remove_file(folder.join(file)).unwrap();
+        std::fs::create_dir(folder.join(file)).unwrap();
+        let before = crate::output::names_in(&folder);
+        let assert = solidpend()
+            .arg("sweep")
+            .arg(&sweep)
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .code(2);
+        let err = stderr_of(&assert);
+        assert!(err.contains(&format!("odd/{file}")), "{file}: {err}");
+        assert!(
+            err.contains("not a regular file") || err.contains("is a folder"),
+            "{err}"
+        );
+        assert_eq!(
+            crate::output::names_in(&folder),
+            before,
+            "{file}: something was written"
+        );
+    }
+    let assert = solidpend()
+        .args(["sweep-merge", "/dev/null"])
+        .assert()
+        .code(2);
+    assert!(stderr_of(&assert).contains("/dev/null: is neither a sweep folder nor a sweep file"));
+    // A 300-byte component below two new folders: nothing may be created.
+    let long = dir
+        .path()
+        .join("fresh")
+        .join("deeper")
+        .join("x".repeat(300));
+    let scenario = crate::output::shipped_path("fast-mode");
+    let runs: [Vec<std::ffi::OsString>; 3] = [
+        vec!["run".into(), scenario.clone().into()],
+        vec!["sweep".into(), sweep.into()],
+        vec![
+            "convergence".into(),
+            scenario.into(),
+            "--levels".into(),
+            "3".into(),
+        ],
+    ];
+    for args in runs {
+        let assert = solidpend()
+            .args(&args)
+            .arg("--out")
+            .arg(&long)
+            .assert()
+            .code(2);
+        let err = stderr_of(&assert);
+        assert!(err.contains("a component of 300 bytes"), "{args:?}: {err}");
+        assert!(
+            !dir.path().join("fresh").exists(),
+            "{args:?}: folders were created"
+        );
+    }
+}

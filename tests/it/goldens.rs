@@ -11,6 +11,7 @@
 use std::path::Path;
 
 use solidpend::analysis;
+use solidpend::output::{Kind, MARKER};
 use solidpend::render::{self, Invocation, RUN_FILE};
 
 use crate::helpers::shipped;
@@ -22,7 +23,18 @@ pub const SHIPPED_REPORTS: [&str; 4] = ["paper-h50", "paper-h200", "paper-h400",
 const NUMBER_RTOL: f64 = 1e-9;
 
 fn committed(name: &str) -> bool {
-    !name.ends_with(".csv") && name != RUN_FILE
+    !name.ends_with(".csv") && name != RUN_FILE && name != MARKER
+}
+
+/// The committed folder carries the marker of its kind, which the output layer writes.
+fn assert_marker(folder: &Path, kind: Kind) {
+    let marker = std::fs::read(folder.join(MARKER)).unwrap();
+    assert_eq!(
+        marker,
+        kind.marker(),
+        "{}: its {MARKER} marker",
+        folder.display()
+    );
 }
 
 /// Splits text into numbers and the text between them.
@@ -91,6 +103,7 @@ fn slow_committed_reports_regenerate_byte_for_byte() {
             .into_iter()
             .filter(|(f, _)| committed(f))
             .collect();
+        assert_marker(&root.join(name), Kind::RunReport);
         let mut on_disk: Vec<String> = std::fs::read_dir(root.join(name))
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -153,9 +166,11 @@ fn the_committed_claims_ledger_regenerates() {
     };
     let ledger = solidpend::claims::evaluate(spec, &|_| {}).unwrap();
     let folder = root.join("reports/claims-paper");
+    assert_marker(&folder, Kind::Claims);
     let mut on_disk: Vec<String> = std::fs::read_dir(&folder)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| f != MARKER)
         .collect();
     on_disk.sort();
     let files = render::claims::files(&ledger);

@@ -13,6 +13,7 @@ mod docs;
 mod engine;
 mod goldens;
 mod helpers;
+mod interrupts;
 mod layering;
 mod model;
 mod output;
