@@ -52,7 +52,13 @@ impl Drop for Registered {
 /// registered staging entry and exits with 128 + the signal. Call once, early in `main`.
 pub fn on_signals() -> std::io::Result<()> {
     use signal_hook::consts::{SIGINT, SIGTERM};
-    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    // A signal the process was started ignoring (a shell's `cmd &` ignores SIGINT, `nohup`
+    // SIGHUP) stays ignored, as for any Unix tool.
+    let handled: Vec<i32> = [SIGINT, SIGTERM]
+        .into_iter()
+        .filter(|&s| !is_ignored(s))
+        .collect();
+    let mut signals = signal_hook::iterator::Signals::new(&handled)?;
     std::thread::Builder::new()
         .name("signals".into())
         .spawn(move || {
@@ -79,4 +85,14 @@ pub fn on_signals() -> std::io::Result<()> {
             }
         })?;
     Ok(())
+}
+
+/// Whether `signal`'s disposition is SIG_IGN.
+fn is_ignored(signal: i32) -> bool {
+    // SAFETY: sigaction with a null new action only reads the current one into `old`.
+    unsafe {
+        let mut old: libc::sigaction = std::mem::zeroed();
+        libc::sigaction(signal, std::ptr::null(), &mut old) == 0
+            && old.sa_sigaction == libc::SIG_IGN
+    }
 }
