@@ -270,7 +270,7 @@ rk4 = { theta = { max = 0.1, metric = "relative" } }
 #[test]
 fn output_places_that_cannot_be_written_are_refused_before_any_work() {
     let dir = tempfile::tempdir().unwrap();
-    let sweep = crate::output::small_sweep(dir.path(), "odd");
+    let sweep = crate::folders::small_sweep(dir.path(), "odd");
     let out = dir.path().join("out");
     let folder = out.join("odd");
     for file in ["sweep.json", "points.csv"] {
@@ -284,7 +284,7 @@ fn output_places_that_cannot_be_written_are_refused_before_any_work() {
             .success();
         std::fs::remove_file(folder.join(file)).unwrap();
         std::fs::create_dir(folder.join(file)).unwrap();
-        let before = crate::output::names_in(&folder);
+        let before = crate::folders::names_in(&folder);
         let assert = solidpend()
             .arg("sweep")
             .arg(&sweep)
@@ -299,7 +299,7 @@ fn output_places_that_cannot_be_written_are_refused_before_any_work() {
             "{err}"
         );
         assert_eq!(
-            crate::output::names_in(&folder),
+            crate::folders::names_in(&folder),
             before,
             "{file}: something was written"
         );
@@ -315,7 +315,7 @@ fn output_places_that_cannot_be_written_are_refused_before_any_work() {
         .join("fresh")
         .join("deeper")
         .join("x".repeat(300));
-    let scenario = crate::output::shipped_path("fast-mode");
+    let scenario = crate::folders::shipped_path("fast-mode");
     let runs: [Vec<std::ffi::OsString>; 3] = [
         vec!["run".into(), scenario.clone().into()],
         vec!["sweep".into(), sweep.into()],

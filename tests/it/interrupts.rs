@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::output::{hold_lock, names_in, scenario_named, shipped_path, solidpend, stderr_of};
+use crate::folders::{hold_lock, names_in, scenario_named, shipped_path, solidpend, stderr_of};
 
 fn spawn(args: &[&std::ffi::OsStr]) -> Child {
     std::process::Command::new(assert_cmd::cargo::cargo_bin("solidpend"))

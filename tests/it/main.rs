@@ -11,6 +11,7 @@ mod convergence;
 mod corpus;
 mod docs;
 mod engine;
+mod folders;
 mod goldens;
 mod helpers;
 mod interrupts;
