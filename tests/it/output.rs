@@ -1,7 +1,8 @@
 //! Writing outputs safely: nothing planted at a temporary's name is followed, concurrent
 //! writers of one folder all complete with the folder never missing, staging folders of dead
 //! processes are cleaned, `--junit` refuses a folder or the scenario itself, and
-//! `convergence` keeps its plots where `run` does not delete them.
+//! `convergence` keeps its plots where `run` does not delete them. The folders' kinds are in
+//! `folders.rs`; interruptions, locks and staleness in `interrupts.rs`.
 
 use std::os::unix::fs::symlink;
 use std::path::Path;
@@ -9,7 +10,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use assert_cmd::Command;
 
-use solidpend::output;
+use solidpend::output::{self, Kind};
+
+use crate::folders::hold_lock;
 
 /// The staging name the writer used before: `.<file>.partial-<pid>`, predictable from the pid.
 fn predictable(path: &Path) -> std::path::PathBuf {
@@ -52,7 +55,13 @@ fn a_symlink_planted_at_a_temporary_name_is_not_followed() {
 fn concurrent_writers_of_one_folder_all_complete_and_it_is_never_missing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path();
-    output::write_scenario(out, "s", &[("a.txt".into(), b"0".to_vec())]).unwrap();
+    output::write_scenario(
+        out,
+        "s",
+        Kind::RunReport,
+        &[("a.txt".into(), b"0".to_vec())],
+    )
+    .unwrap();
     let done = AtomicBool::new(false);
     let missing = AtomicBool::new(false);
     std::thread::scope(|scope| {
@@ -68,9 +77,14 @@ fn concurrent_writers_of_one_folder_all_complete_and_it_is_never_missing() {
                 scope.spawn(move || {
                     (0..5).try_for_each(|k| {
                         let bytes = format!("{w}-{k}").into_bytes();
-                        output::write_scenario(out, "s", &[("a.txt".into(), bytes)])
-                            .map(|_| ())
-                            .map_err(|e| format!("writer {w}, write {k}: {e}"))
+                        output::write_scenario(
+                            out,
+                            "s",
+                            Kind::RunReport,
+                            &[("a.txt".into(), bytes)],
+                        )
+                        .map(|_| ())
+                        .map_err(|e| format!("writer {w}, write {k}: {e}"))
                     })
                 })
             })
@@ -108,12 +122,19 @@ fn staging_folders_of_dead_processes_are_removed() {
         std::fs::create_dir(dir.path().join(&stale)).unwrap();
         std::fs::write(dir.path().join(&stale).join("half.csv"), "t,theta\n0,").unwrap();
     }
-    // A live process's staging folder (ours) is not touched.
+    // A live process's staging folder (ours, whose lock we hold) is not touched.
     let live = dir
         .path()
         .join(format!(".s.partial-{}-keep", std::process::id()));
     std::fs::create_dir(&live).unwrap();
-    output::write_scenario(dir.path(), "s", &[("a.txt".into(), b"1".to_vec())]).unwrap();
+    let _held = hold_lock(&live);
+    output::write_scenario(
+        dir.path(),
+        "s",
+        Kind::RunReport,
+        &[("a.txt".into(), b"1".to_vec())],
+    )
+    .unwrap();
     assert!(
         !dir.path()
             .join(format!(".s.partial-{dead}-abc123"))
