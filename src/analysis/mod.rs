@@ -13,6 +13,7 @@ pub mod fold;
 pub mod metrics;
 mod prepare;
 pub mod streams;
+pub mod verdict;
 pub mod warnings;
 
 use serde::Serialize;
@@ -30,6 +31,7 @@ pub use fold::{DiagnosticSummary, Fold, Row, Shown};
 pub use metrics::{ErrorMetrics, QuantityError};
 pub use prepare::{Prepared, prepare};
 pub use streams::{Collect, Nowhere, Streams};
+pub use verdict::Class;
 pub use warnings::Warning;
 
 /// One solver's run: what it spent, its diagnostics' summaries and what the figures show of
@@ -363,7 +365,7 @@ pub fn execute(
             &prepared.scenario.params,
         )
     }));
-    let checks = checks::evaluate(&prepared.scenario.checks, &errors, &failed);
+    let checks = checks::evaluate(&prepared.scenario.checks, &errors, &failed, &amplitudes);
     Ok(Analysis {
         scenario: prepared.scenario,
         initial: prepared.initial,

@@ -8,11 +8,11 @@
 use std::fmt::Write as _;
 
 use super::report::plot::{Curve, Panel, svg};
-use super::report::verdict;
 use super::style::{self, Style};
 use super::table::{Cell, Table};
 use super::{sig, xml};
-use crate::analysis::Analysis;
+use super::tables;
+use crate::analysis::{Analysis, CheckStatus, Class};
 use crate::spec::{Quantity, SolverId};
 
 /// The index's files: (name, bytes).
@@ -97,7 +97,8 @@ pub fn render(analyses: &[&Analysis]) -> Vec<(String, Vec<u8>)> {
 
 const LEGEND: &str = "Each cell is a solver's max-abs error relative to the reference's amplitude of that \
     quantity: green below 1e-3 (agrees), yellow below 5e-2 (approximates), red above \
-    (disagrees), as in the reports' verdicts; a [check] bound on it follows in brackets. Each \
+    (disagrees), as in the reports' verdicts; a [check] bound on it follows in brackets, with its \
+    result when it did not pass. Each \
     scenario's name links its report.";
 
 /// The solver x quantity grid of one scenario.
@@ -109,12 +110,22 @@ fn grid(a: &Analysis) -> Table {
         let mut row: Vec<Cell> = vec![c.run.id().as_str().into()];
         for q in Quantity::ALL {
             let rel = c.error.get(q).relative;
-            let class = verdict::class(rel);
+            let class = Class::of(rel).name();
+            // A bound that did not pass says so beside it: a grid that showed a vacuous bound
+            // as if it held would hide what `check` reports.
             let bound = a
                 .checks
                 .iter()
                 .find(|r| r.bound.solver == c.run.id() && r.bound.quantity == q)
-                .map(|r| format!(" [{} {}]", r.bound.metric, r.bound.text()))
+                .map(|r| match r.status {
+                    CheckStatus::Pass => format!(" [{} {}]", r.bound.metric, r.bound.text()),
+                    _ => format!(
+                        " [{} {}: {}]",
+                        r.bound.metric,
+                        r.bound.text(),
+                        tables::status_text(r)
+                    ),
+                })
                 .unwrap_or_default();
             row.push(Cell::with_class(format!("{}{bound}", sig(rel)), class));
         }

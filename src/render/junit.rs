@@ -45,15 +45,21 @@ pub fn render(scenarios: &[(&str, &[CheckResult])]) -> String {
             if r.passed() {
                 s.push_str("/>\n");
             } else {
-                let measured = r.note().unwrap_or_else(|| {
-                    r.measured
-                        .map_or("nothing (not run)".into(), |v| format!("{v:e}"))
-                });
+                // The status as the failure's type (fail, undefined, cannot-fail), so a CI
+                // system can tell a bound that was exceeded from one that must be rewritten.
+                let message = match (r.note(), r.measured) {
+                    (Some(note), _) => format!("{note}; bound {}", r.bound.text()),
+                    (None, m) => format!(
+                        "measured {}, bound {}",
+                        m.map_or("nothing (not run)".into(), |v| format!("{v:e}")),
+                        r.bound.text()
+                    ),
+                };
                 let _ = writeln!(
                     s,
-                    ">\n      <failure message=\"measured {}, bound {}\"/>\n    </testcase>",
-                    xml(&measured),
-                    xml(&r.bound.text())
+                    ">\n      <failure type=\"{}\" message=\"{}\"/>\n    </testcase>",
+                    r.status.name(),
+                    xml(&message)
                 );
             }
         }

@@ -230,6 +230,7 @@ pub fn status_text(r: &CheckResult) -> &'static str {
         CheckStatus::Fail => "FAIL",
         CheckStatus::NotRun => "not run",
         CheckStatus::Undefined => "UNDEFINED",
+        CheckStatus::CannotFail => "CANNOT FAIL",
     }
 }
 
@@ -247,7 +248,7 @@ pub fn checks(results: &[(&str, &CheckResult)], scenario: bool) -> Table {
             CheckStatus::Pass => "pass",
             CheckStatus::Fail => "fail",
             CheckStatus::NotRun => "skip",
-            CheckStatus::Undefined => "fail",
+            CheckStatus::Undefined | CheckStatus::CannotFail => "fail",
         };
         let mut row: Vec<Cell> = vec![
             r.bound.solver.as_str().into(),

@@ -10,10 +10,9 @@
 
 use std::path::Path;
 
-use solidpend::analysis;
 use solidpend::render::{self, Invocation, RUN_FILE};
 
-use crate::helpers::shipped;
+use crate::helpers::shipped_analysis;
 
 /// The scenarios whose reports are committed (reports/README.md gives the command).
 pub const SHIPPED_REPORTS: [&str; 4] = ["paper-h50", "paper-h200", "paper-h400", "paper-flywheel"];
@@ -81,13 +80,8 @@ fn slow_committed_reports_regenerate_byte_for_byte() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports");
     let mut analyses = Vec::new();
     for name in SHIPPED_REPORTS {
-        let a = analysis::execute(
-            analysis::prepare(shipped(name), None).unwrap(),
-            &|_| {},
-            &analysis::Nowhere,
-        )
-        .unwrap();
-        let files: Vec<(String, Vec<u8>)> = render::scenario_files(&a, &Invocation::default())
+        let a = shipped_analysis(name);
+        let files: Vec<(String, Vec<u8>)> = render::scenario_files(a, &Invocation::default())
             .into_iter()
             .filter(|(f, _)| committed(f))
             .collect();
@@ -116,8 +110,7 @@ fn slow_committed_reports_regenerate_byte_for_byte() {
         analyses.push(a);
     }
     // The index across them, which the same command writes beside their folders.
-    let refs: Vec<&analysis::Analysis> = analyses.iter().collect();
-    for (file, bytes) in render::index::render(&refs) {
+    for (file, bytes) in render::index::render(&analyses) {
         let golden = std::fs::read_to_string(root.join(&file)).unwrap();
         if let Some(d) = difference(&golden, std::str::from_utf8(&bytes).unwrap()) {
             panic!("reports/{file} does not regenerate ({d})");

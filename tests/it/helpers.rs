@@ -1,6 +1,10 @@
-//! Shared fixtures: scenario loading by name and small physical parameter sets.
+//! Shared fixtures: scenario loading by name, every shipped scenario analysed once for the
+//! whole test run, and small physical parameter sets.
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use solidpend::analysis::{self, Analysis};
 
 use solidpend::model::Params;
 use solidpend::scenario::Scenario;
@@ -11,6 +15,44 @@ pub fn shipped(name: &str) -> Scenario {
         .join("scenarios")
         .join(format!("{name}.toml"));
     Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Every `scenarios/*.toml` analysed as `solidpend check scenarios/*.toml` runs it, in file
+/// order, as (file stem, analysis). Computed once, by whichever test asks first (the others
+/// wait): running every scenario is the slowest thing the suite does, so the tests that need
+/// it (the goldens, the shipped bounds) share one run.
+pub fn shipped_analyses() -> &'static [(String, Analysis)] {
+    static ALL: OnceLock<Vec<(String, Analysis)>> = OnceLock::new();
+    ALL.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| {
+                let path = e.unwrap().path();
+                let stem = path.file_stem()?.to_str()?.to_string();
+                (path.extension()? == "toml").then_some(stem)
+            })
+            .collect();
+        names.sort();
+        names
+            .into_iter()
+            .map(|name| {
+                let prepared = analysis::prepare(shipped(&name), None).unwrap();
+                let a = analysis::execute(prepared, &|_| {}, &analysis::Nowhere)
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+                (name, a)
+            })
+            .collect()
+    })
+}
+
+/// The analysis of the shipped scenario `name`, from [`shipped_analyses`].
+pub fn shipped_analysis(name: &str) -> &'static Analysis {
+    shipped_analyses()
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, a)| a)
+        .unwrap_or_else(|| panic!("no scenarios/{name}.toml"))
 }
 
 /// `moderate.toml`'s parameters: l 1, h 2, a 0.1, b 0.08, w 2, m 2, J 0.5.

@@ -4,6 +4,7 @@
 //! stated beside it.
 
 mod browser;
+mod checks;
 mod claims;
 mod cli;
 mod closed_form;

@@ -393,7 +393,8 @@ fn decimation_keeps_every_extreme() {
 
 #[test]
 fn a_verdict_claims_agreement_only_below_its_threshold() {
-    use solidpend::render::report::verdict::{AGREES, DISAGREES, word};
+    use solidpend::analysis::verdict::{AGREES, DISAGREES};
+    use solidpend::render::report::verdict::word;
     for k in -80..=20 {
         let rel = 10f64.powf(k as f64 / 10.0);
         let w = word(rel);

@@ -3,14 +3,9 @@
 //! ODE agrees with its series while both differ from the physics. Every sentence carries its
 //! number.
 
-use crate::analysis::{Analysis, Compared, Convergence, Finding};
+use crate::analysis::{Analysis, Class, Compared, Convergence, Finding};
 use crate::render::sig;
 use crate::spec::{Quantity, SolverId};
-
-/// Relative (to the response amplitude) max error below which a solver "agrees".
-pub const AGREES: f64 = 1e-3;
-/// Relative max error above which a solver "disagrees" (between: "approximates").
-pub const DISAGREES: f64 = 5e-2;
 
 /// The thresholds, as the report states them.
 pub const THRESHOLDS: &str = "A solver agrees with the exact equations when its max-abs error in every one of theta, \
@@ -18,23 +13,12 @@ pub const THRESHOLDS: &str = "A solver agrees with the exact equations when its 
     approximates them below 5e-2, and disagrees above; the sentence names the quantity that \
     decided.";
 
-/// The verdict's class for a relative error `rel`: `agrees`, `approximates` or `disagrees`.
-pub fn class(rel: f64) -> &'static str {
-    if rel < AGREES {
-        "agrees"
-    } else if rel < DISAGREES {
-        "approximates"
-    } else {
-        "disagrees"
-    }
-}
-
 /// The verdict's words for a worst relative error `rel`.
 pub fn word(rel: f64) -> &'static str {
-    match class(rel) {
-        "agrees" => "agrees with the exact equations",
-        "approximates" => "approximates the exact equations",
-        _ => "disagrees with the exact equations",
+    match Class::of(rel) {
+        Class::Agrees => "agrees with the exact equations",
+        Class::Approximates => "approximates the exact equations",
+        Class::Disagrees => "disagrees with the exact equations",
     }
 }
 
