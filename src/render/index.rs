@@ -10,8 +10,8 @@ use std::fmt::Write as _;
 use super::report::plot::{Curve, Panel, svg};
 use super::style::{self, Style};
 use super::table::{Cell, Table};
-use super::{sig, xml};
 use super::tables;
+use super::{sig, xml};
 use crate::analysis::{Analysis, CheckStatus, Class};
 use crate::spec::{Quantity, SolverId};
 

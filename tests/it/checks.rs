@@ -191,7 +191,13 @@ fn slow_every_shipped_bound_can_fail() {
     for (name, a) in crate::helpers::shipped_analyses() {
         for r in &a.checks {
             let b = &r.bound;
-            let what = format!("{name}: {} {} {} {}", b.solver, b.quantity, b.metric, b.text());
+            let what = format!(
+                "{name}: {} {} {} {}",
+                b.solver,
+                b.quantity,
+                b.metric,
+                b.text()
+            );
             let Some(c) = a.find(b.solver) else {
                 problems.push(format!("{what}: the solver did not run"));
                 continue;
@@ -222,7 +228,9 @@ fn slow_every_shipped_bound_can_fail() {
                 problems.push(format!("{what}: wider than the amplitude {ceiling:e}"));
             }
             if b.min.is_some_and(|lo| measured <= lo) || b.max.is_some_and(|hi| measured >= hi) {
-                problems.push(format!("{what}: measured {measured:e} is not strictly inside"));
+                problems.push(format!(
+                    "{what}: measured {measured:e} is not strictly inside"
+                ));
             }
         }
     }
