@@ -20,6 +20,8 @@ use crate::spec::{Bound, Metric, SolverId};
 pub const AN_AGREEMENT: &str = "an agreement";
 /// What a bound on a disagreement guards.
 pub const A_KNOWN_DISAGREEMENT: &str = "a known disagreement";
+/// What a bound guards when its solver did not run or failed: no measurement, no class.
+pub const NOT_MEASURED: &str = "-";
 
 /// Whether a bound held.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, IntoStaticStr)]
@@ -55,9 +57,9 @@ pub struct CheckResult {
     pub measured: Option<f64>,
     pub status: CheckStatus,
     /// What the bound guards: [`AN_AGREEMENT`], or [`A_KNOWN_DISAGREEMENT`] when the verdict
-    /// calls the quantity a disagreement. When the solver did not run (or the reference holds
-    /// the quantity at zero, so there is no class) the bound's shape decides: a lower limit
-    /// alone documents a known disagreement.
+    /// calls the quantity a disagreement; [`NOT_MEASURED`] when the solver did not run or
+    /// failed. When the reference holds the quantity at zero (no amplitude, so no class) the
+    /// bound's shape decides: a lower limit alone documents a known disagreement.
     pub guards: &'static str,
     /// The reference's max |quantity| (rad or rad/s): the scale that relative errors, the
     /// verdict's classes and the widest useful upper bound are measured against.
@@ -160,6 +162,13 @@ pub fn evaluate(
                 Some(c) => c == Class::Disagrees,
                 None => b.pins_a_disagreement(),
             };
+            let guards = match (measured, disagreement) {
+                // Nothing measured, no class: the label would only repeat the bound's shape,
+                // which may say the opposite of what the verdict says when the solver runs.
+                (None, _) => NOT_MEASURED,
+                (Some(_), true) => A_KNOWN_DISAGREEMENT,
+                (Some(_), false) => AN_AGREEMENT,
+            };
             let status = match measured {
                 None if failure.is_some() => CheckStatus::Fail,
                 None => CheckStatus::NotRun,
@@ -182,11 +191,7 @@ pub fn evaluate(
                 bound: b.clone(),
                 measured,
                 status,
-                guards: if disagreement {
-                    A_KNOWN_DISAGREEMENT
-                } else {
-                    AN_AGREEMENT
-                },
+                guards,
                 amplitude,
                 relative,
                 failure,

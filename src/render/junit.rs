@@ -57,9 +57,9 @@ pub fn render(scenarios: &[(&str, &[CheckResult])]) -> String {
                 };
                 let _ = writeln!(
                     s,
-                    ">\n      <failure type=\"{}\" message=\"{}\"/>\n    </testcase>",
-                    r.status.name(),
-                    xml(&message)
+                    ">\n      <failure message=\"{}\" type=\"{}\"/>\n    </testcase>",
+                    xml(&message),
+                    r.status.name()
                 );
             }
         }

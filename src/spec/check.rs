@@ -89,8 +89,10 @@ impl Metric {
 }
 
 /// One validated `[check]` bound: `min <= metric(solver, quantity) <= max`, at least one of
-/// the two given. An upper bound guards an agreement; a lower bound pins a known
-/// disagreement, so that a change that hides it is caught too.
+/// the two given. An upper bound guards an agreement; a lower bound (alone, or with a ceiling
+/// in a band) pins a known disagreement, so that a change that hides it is caught too. Which
+/// of the two a bound guards is decided by the verdict's class of the measured quantity
+/// (`analysis::checks`), not by its shape.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Bound {
     pub solver: SolverId,
@@ -113,7 +115,8 @@ impl Bound {
         }
     }
 
-    /// Whether only a lower limit is set: the bound documents a known disagreement.
+    /// Whether only a lower limit is set: the bound documents a known disagreement. What its
+    /// shape says when there is no measurement to classify (the solver did not run).
     pub fn pins_a_disagreement(&self) -> bool {
         self.min.is_some() && self.max.is_none()
     }

@@ -6,7 +6,7 @@
 
 use assert_cmd::Command;
 
-use solidpend::analysis::checks::{A_KNOWN_DISAGREEMENT, AN_AGREEMENT, evaluate};
+use solidpend::analysis::checks::{A_KNOWN_DISAGREEMENT, AN_AGREEMENT, NOT_MEASURED, evaluate};
 use solidpend::analysis::verdict::DISAGREES;
 use solidpend::analysis::{CheckResult, CheckStatus, Class, ErrorMetrics, QuantityError};
 use solidpend::render::{junit, tables};
@@ -126,6 +126,9 @@ fn a_quantity_the_reference_holds_at_zero_has_no_class() {
     assert_eq!((r.guards, r.status), (AN_AGREEMENT, CheckStatus::Pass));
     let relative = check_amplitude(bound(None, Some(0.1), Metric::Relative), 0.0, 0.0);
     assert_eq!(relative.status, CheckStatus::Undefined);
+    // Nor has a solver that did not run: no label rather than one read off the bound's shape.
+    let r = evaluate(&[upper(4.0)], &[], &[], &[AMPLITUDE, 1.0, 1.0, 1.0]).remove(0);
+    assert_eq!((r.guards, r.status), (NOT_MEASURED, CheckStatus::NotRun));
 }
 
 #[test]
@@ -139,7 +142,7 @@ fn cannot_fail_shows_in_summary_json_the_checks_table_and_junit() {
     assert!(table.contains("CANNOT FAIL"), "{table}");
     let xml = junit::render(&[("case", std::slice::from_ref(&r))]);
     assert!(
-        xml.contains("failures=\"1\"") && xml.contains("<failure type=\"cannot-fail\""),
+        xml.contains("failures=\"1\"") && xml.contains("type=\"cannot-fail\""),
         "{xml}"
     );
 }
