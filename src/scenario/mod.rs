@@ -1,15 +1,16 @@
 //! Scenario files: the TOML interface of solidpend (documented key by key in
-//! `scenarios/README.md`). A file is parsed into the raw structures of [`raw`], then validated
-//! once, in [`validate`] (the `[body]` table in [`body`], `[solvers].series` in [`series`],
-//! `[check]` in [`checks`], the shared rules in [`rules`]), into a [`Scenario`] made of
-//! [`crate::spec`] types whose every field is known good. Every rejection names the file, the
-//! key path, the value and the rule.
+//! `scenarios/README.md`). A file is read as text and its TOML parsed in [`text`] into the raw
+//! structures of [`raw`], then validated once, in [`validate`] (the `[body]` table in
+//! [`body`], `[solvers].series` in [`series`], `[check]` in [`checks`], the shared rules in
+//! [`rules`]), into a [`Scenario`] made of [`crate::spec`] types whose every field is known
+//! good. Every rejection names the file, the key path, the value and the rule.
 
 mod body;
 mod checks;
 mod raw;
 mod rules;
 mod series;
+mod text;
 mod validate;
 
 use std::path::Path;
@@ -21,79 +22,7 @@ use crate::model::{Groups, Params, State};
 use crate::spec::{Body, Bound, SeriesSpec, SolverId, SolverSpec, TimeGrid};
 
 pub use series::{DEFAULT_MIN_DENOMINATOR, DEFAULT_ORDER};
-
-/// The largest scenario or sweep file read, bytes: the largest shipped file is under 5 KiB.
-pub const MAX_INPUT_BYTES: u64 = 1 << 20;
-
-/// Reads an input file (a scenario or a sweep): only a regular file of at most
-/// [`MAX_INPUT_BYTES`], as UTF-8. A device, a pipe or a folder is refused before a byte is
-/// read, so `run /dev/zero` cannot exhaust memory.
-pub fn read_input(path: &Path) -> Result<String, InputError> {
-    use std::io::Read as _;
-    let file = path.display().to_string();
-    let refuse = |rule: String| InputError::Argument {
-        message: format!("{file}: {rule}"),
-    };
-    let meta = std::fs::metadata(path).map_err(|source| InputError::Read {
-        file: file.clone(),
-        source,
-    })?;
-    if !meta.is_file() {
-        return Err(refuse(
-            "not a regular file (a folder, device or pipe); give a .toml file".into(),
-        ));
-    }
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(refuse(format!(
-            "{} bytes; an input file may hold at most {MAX_INPUT_BYTES} (1 MiB)",
-            meta.len()
-        )));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|source| InputError::Read {
-            file: file.clone(),
-            source,
-        })?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(refuse(format!(
-            "grew past {MAX_INPUT_BYTES} bytes while being read; an input file may hold at most 1 MiB"
-        )));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        refuse(format!(
-            "not UTF-8 text (an invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ))
-    })
-}
-
-/// Deserializes TOML `text` into `T`, unknown keys and wrong types refused as
-/// [`InputError::Schema`] naming `source`, the key path, and the parser's line and column:
-/// the one reader of scenario and sweep files.
-pub fn from_toml<T: serde::de::DeserializeOwned>(
-    text: &str,
-    source: &str,
-) -> Result<T, InputError> {
-    let deserializer = toml::Deserializer::parse(text).map_err(|e| InputError::Schema {
-        file: source.to_string(),
-        key: String::new(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    serde_path_to_error::deserialize(deserializer).map_err(|e| {
-        let path = e.path().to_string();
-        InputError::Schema {
-            file: source.to_string(),
-            key: if path == "." || path.is_empty() {
-                String::new()
-            } else {
-                format!("in `{path}`: ")
-            },
-            message: e.into_inner().to_string().trim_end().to_string(),
-        }
-    })
-}
+pub use text::{EXCERPT_CHARS, MAX_INPUT_BYTES, excerpt, from_toml, read_input};
 
 /// A series left out of a sweep point because it does not exist there
 /// ([`Scenario::parse_point`]).
@@ -226,6 +155,20 @@ impl Scenario {
         };
         self.convergence_levels = validate::convergence(&c, key, levels.map(i64::from), &self)?;
         Ok(self)
+    }
+
+    /// Refuses a convergence study of `levels` levels of the solvers `ids` whose finest level
+    /// would take more steps than any run may ([`MAX_STEPS`]): the limit `[convergence]` and
+    /// `run --convergence` apply too. `key` names the request in the refusal.
+    pub fn check_study_steps(
+        &self,
+        key: &str,
+        levels: u32,
+        ids: &[SolverId],
+    ) -> Result<(), InputError> {
+        let c = rules::Check { file: &self.source };
+        let refined = self.solvers.iter().filter(|s| ids.contains(&s.id()));
+        validate::finest_steps(&c, key, levels, self.time.duration_s(), refined)
     }
 
     /// The spec of solver `id`, if this scenario configures it.

@@ -83,13 +83,8 @@ impl Base {
     /// scenario that configures every solver of the sweep; `file` is the sweep file, `label`
     /// names the base in messages.
     pub fn new(sweep: &Sweep, file: &str, text: &str, label: &str) -> Result<Base, InputError> {
-        let mut table: toml::Table =
-            text.parse()
-                .map_err(|e: toml::de::Error| InputError::Schema {
-                    file: label.to_string(),
-                    key: String::new(),
-                    message: e.to_string().trim_end().to_string(),
-                })?;
+        // Through the one TOML reader, whose messages quote a clipped excerpt of a line only.
+        let mut table: toml::Table = crate::scenario::from_toml(text, label)?;
         table.remove("check");
         table.remove("convergence");
         for (key, value) in &sweep.set {
