@@ -257,6 +257,7 @@ pub(super) fn validate(raw: RawSweep, file: &str, stem: Option<&str>) -> Result<
         .enumerate()
         .map(|(i, a)| axis(file, i, a))
         .collect::<Result<Vec<_>, _>>()?;
+    names(file, &axes)?;
     let set: BTreeMap<String, toml::Value> = raw.set.unwrap_or_default().into_iter().collect();
     conflicts(file, &axes, &set)?;
     let points = axes
@@ -513,6 +514,62 @@ fn range(file: &str, key: &str, r: &RawRange, log: bool) -> Result<Vec<toml::Val
             toml::Value::Float(v)
         })
         .collect())
+}
+
+/// Each axis's name is its own column of points.csv: it may not be another column's, a derived
+/// group's (unless the axis sweeps that group, whose column it then is) or a fixed one's,
+/// which would write two columns of one name, or fill a group's column with another key's
+/// values and fit slopes "in" a group that never varied.
+fn names(file: &str, axes: &[Axis]) -> Result<(), InputError> {
+    // What points.csv writes besides the axes: its header when no axis takes a column.
+    let unnamed = Sweep {
+        name: String::new(),
+        description: None,
+        base: String::new(),
+        solvers: Vec::new(),
+        metric: Metric::Relative,
+        axes: Vec::new(),
+        set: BTreeMap::new(),
+    };
+    let others = super::rows::header(&unnamed);
+    let groups = super::rows::GROUP_COLUMNS;
+    for (i, a) in axes.iter().enumerate() {
+        let key = format!("axis[{i}].name");
+        let value = format!(
+            "\"{}\"",
+            crate::scenario::excerpt(&a.name, crate::scenario::EXCERPT_CHARS)
+        );
+        let refuse = |rule: String| Err(invalid(file, &key, &value, &rule));
+        if a.name.is_empty() {
+            return refuse("must not be empty: it names the axis's column in points.csv".into());
+        }
+        let its_group = matches!(a.target, Target::Group(g) if g.to_string() == a.name);
+        if groups.contains(&a.name.as_str()) && !its_group {
+            return refuse(format!(
+                "is the name of the derived group `{}`, a column of points.csv for every point; \
+                 only an axis sweeping that group may take it (derived groups: {})",
+                a.name,
+                groups.join(", ")
+            ));
+        }
+        if !groups.contains(&a.name.as_str()) && others.contains(&a.name) {
+            let fixed: Vec<&str> = others
+                .iter()
+                .map(String::as_str)
+                .filter(|c| !groups.contains(c))
+                .collect();
+            return refuse(format!(
+                "is a fixed column of points.csv ({}); give the axis another name",
+                fixed.join(", ")
+            ));
+        }
+        if let Some(j) = axes[..i].iter().position(|b| b.name == a.name) {
+            return refuse(format!(
+                "axis[{j}] has this name too; each axis needs its own column"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A key set twice (by two axes, or by an axis and `[set]`), or a key a group axis rewrites.
