@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::analysis::convergence::{self, Convergence};
 use crate::analysis::{Prepared, ReferenceRun};
 use crate::error::{InputError, SolveError};
+use crate::scenario::Scenario;
 use crate::spec::{SolverId, SolverKind, SolverSpec};
 
 /// The levels a study may take: at least three for a self-convergence order; each doubles the
@@ -37,9 +38,11 @@ pub enum StudyError {
     Solve(#[from] SolveError),
 }
 
-/// Runs the study of `solver` over `levels` halvings of its configured dt.
-pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study, StudyError> {
-    let sc = &prepared.scenario;
+/// Refuses, before any work, a study that cannot be made: `solver` not configured or without a
+/// fixed step, `levels` outside [`STUDY_LEVELS`], or a finest level of `solver` or of a solver
+/// refined beside it (rk4 and the engine formulations, for the work-precision plot) past the
+/// step limit every run obeys (`run --convergence` applies the same).
+pub fn check(sc: &Scenario, solver: SolverId, levels: u32) -> Result<(), InputError> {
     let spec = sc.find_solver(solver).ok_or_else(|| InputError::Argument {
         message: format!(
             "--solver: scenario `{}` does not configure `{solver}`",
@@ -49,8 +52,7 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
     if spec.dt_s().is_none() {
         return Err(InputError::Argument {
             message: format!("--solver: `{solver}` has no fixed step to refine"),
-        }
-        .into());
+        });
     }
     if !STUDY_LEVELS.contains(&levels) {
         return Err(InputError::Argument {
@@ -59,9 +61,31 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
                 STUDY_LEVELS.start(),
                 STUDY_LEVELS.end()
             ),
-        }
-        .into());
+        });
     }
+    let refined: Vec<SolverId> = std::iter::once(solver)
+        .chain(
+            sc.solvers
+                .iter()
+                .map(SolverSpec::id)
+                .filter(|&id| in_work_plot(id)),
+        )
+        .collect();
+    sc.check_study_steps("--levels", levels, &refined)
+}
+
+/// Whether solver `id` is refined beside the studied one, for the work-precision plot.
+fn in_work_plot(id: SolverId) -> bool {
+    id == SolverId::Rk4 || matches!(id.kind(), SolverKind::Engine { .. })
+}
+
+/// Runs the study of `solver` over `levels` halvings of its configured dt.
+pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study, StudyError> {
+    let sc = &prepared.scenario;
+    check(sc, solver, levels)?;
+    let spec = sc
+        .find_solver(solver)
+        .expect("check() found the solver configured");
     let problem = prepared.problem();
     let reference = ReferenceRun::run(&sc.solvers[0], &problem, None)?;
     let yardstick = convergence::yardstick(&problem, &sc.solvers[0], &reference.states)?;
@@ -79,7 +103,7 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
     let work = sc
         .solvers
         .iter()
-        .filter(|s| s.id() == SolverId::Rk4 || matches!(s.id().kind(), SolverKind::Engine { .. }))
+        .filter(|s| in_work_plot(s.id()))
         .map(|s| {
             let c = if s.id() == solver {
                 main.clone()

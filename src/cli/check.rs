@@ -116,6 +116,8 @@ pub(super) fn convergence_command(
 ) -> Result<(), CliError> {
     super::check_writable(out, "--out")?;
     let scenario = Scenario::load(path)?;
+    // Every refusal before any work, the periodic orbit's search included.
+    solidpend::convergence::check(&scenario, solver, levels)?;
     let prepared = analysis::prepare(scenario, Some(&[]))?;
     let study = solidpend::convergence::study(&prepared, solver, levels).map_err(|e| match e {
         StudyError::Input(e) => CliError::Input(e),

@@ -219,16 +219,29 @@ pub(super) fn convergence(
             ),
         ));
     }
-    let finest = 2f64.powi(levels as i32 - 1);
-    for s in &sc.solvers {
+    finest_steps(c, key, levels as u32, sc.time.duration_s(), &sc.solvers)?;
+    Ok(Some(levels as u32))
+}
+
+/// The step limit of a convergence study of `levels` levels: each refined solver's finest
+/// level, at dt/2^(levels-1), may take at most [`MAX_STEPS`] steps over `duration_s`.
+pub(super) fn finest_steps<'a>(
+    c: &Check,
+    key: &str,
+    levels: u32,
+    duration_s: f64,
+    solvers: impl IntoIterator<Item = &'a SolverSpec>,
+) -> Result<(), InputError> {
+    let finest = 2f64.powi(levels.saturating_sub(1).min(1023) as i32);
+    for s in solvers {
         if let Some(dt) = s.dt_s() {
-            let steps = sc.time.duration_s() / dt * finest;
+            let steps = duration_s / dt * finest;
             if steps > MAX_STEPS {
                 return Err(c.invalid(
                     key,
                     levels,
                     format!(
-                        "gives {} {steps:e} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
+                        "gives {} {steps:.3e} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
                         s.id(),
                         dt / finest
                     ),
@@ -236,7 +249,7 @@ pub(super) fn convergence(
             }
         }
     }
-    Ok(Some(levels as u32))
+    Ok(())
 }
 
 /// The longest scenario or sweep name: it names a folder, and a file name may hold 255
