@@ -46,8 +46,8 @@ enum Command {
         /// 6; 1 turns a scenario's own `[convergence]` off).
         #[arg(long, value_name = "N")]
         convergence: Option<u32>,
-        /// Worker threads for the solvers; default: the machine's cores. The results are the
-        /// same bytes for any N.
+        /// Worker threads for the solvers; default: the machine's cores, at most 4 per core.
+        /// The results are the same bytes for any N.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -62,7 +62,7 @@ enum Command {
         /// Also write the results as JUnit XML to this file.
         #[arg(long)]
         junit: Option<PathBuf>,
-        /// Worker threads for the solvers; default: the machine's cores.
+        /// Worker threads for the solvers; default: the machine's cores, at most 4 per core.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
     },
@@ -73,7 +73,8 @@ enum Command {
         /// The solver to refine (rk4, paper-ode or a rapier formulation); default rk4.
         #[arg(long, default_value = "rk4", value_parser = parse_solver)]
         solver: SolverId,
-        /// How many levels (dt, dt/2, ..., dt/2^(N-1)), 3 to 12.
+        /// How many levels (dt, dt/2, ..., dt/2^(N-1)), 3 to 12; the finest level of each
+        /// refined solver may take at most 1e9 steps, as in `run --convergence`.
         #[arg(long, default_value_t = 4)]
         levels: u32,
         /// Output folder for the plots.
@@ -90,7 +91,7 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "reports")]
         out: PathBuf,
-        /// Worker threads; default: the machine's cores.
+        /// Worker threads; default: the machine's cores, at most 4 per core.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
         /// Run only shard K of N (points K, K+N, ...) into DIR/<name>/shards/K-of-N.csv;
@@ -123,7 +124,7 @@ enum Command {
         /// Exit 1 when any claim fails in this world (one of the file's worlds).
         #[arg(long, value_name = "WORLD", value_parser = parse_solver)]
         fail_on: Option<SolverId>,
-        /// Worker threads for the solvers; default: the machine's cores.
+        /// Worker threads for the solvers; default: the machine's cores, at most 4 per core.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -240,21 +241,50 @@ pub fn main() -> Result<(), CliError> {
     }
 }
 
-/// The worker pool of `--jobs N` (default: the machine's cores); N = 0 is refused.
+/// How many workers `--jobs` may ask for, per core of this machine. The workers run solvers,
+/// which are CPU-bound: past the cores, more workers only hold more solver runs (each with
+/// its trajectory) in memory at once, and `--jobs 18446744073709551615` spawned threads until
+/// the machine stalled. Four per core leaves room for oversubscribing on purpose.
+pub(crate) const JOBS_PER_CORE: usize = 4;
+
+/// The worker pool of `--jobs N` (default: the machine's cores). N = 0 and N above
+/// [`JOBS_PER_CORE`] x the cores are refused, and so is a pool that cannot be started (a
+/// thread or memory limit): a refusal naming `--jobs`, before any work.
 pub(crate) fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let refuse = |message: String| Err(CliError::Input(InputError::Argument { message }));
+    let cap = cores.saturating_mul(JOBS_PER_CORE);
     let n = match jobs {
-        Some(0) => {
-            return Err(CliError::Input(InputError::Argument {
-                message: "--jobs 0: at least one worker is needed".into(),
-            }));
+        Some(0) => return refuse("--jobs 0: at least one worker is needed".into()),
+        Some(n) if n > cap => {
+            return refuse(format!(
+                "--jobs {n}: at most {cap} workers ({JOBS_PER_CORE} x this machine's {cores} \
+                 cores): the solvers are CPU-bound, so more workers only hold more runs in \
+                 memory at once"
+            ));
         }
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        None => cores,
     };
-    Ok(rayon::ThreadPoolBuilder::new()
+    rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
-        .expect("a thread pool of a valid size builds"))
+        .or_else(|e| refuse(pool_failure(n, jobs.is_some(), &e)))
+}
+
+/// Why a pool of `n` workers did not start, as a refusal naming `--jobs` (given or not: the
+/// default is the machine's cores) and the way out.
+fn pool_failure(n: usize, given: bool, e: &rayon::ThreadPoolBuildError) -> String {
+    format!(
+        "--jobs {n}{}: cannot start {n} worker thread(s): {e}; a limit on threads or memory \
+         (ulimit -u, ulimit -v, a container's) is in the way: give a smaller --jobs or raise \
+         the limit",
+        if given {
+            ""
+        } else {
+            " (the default, this machine's cores)"
+        }
+    )
 }
 
 /// Checks, before any work, that `dir` (an output folder given as `flag`) can be written:

@@ -37,7 +37,9 @@ impl Progress {
                 .progress_chars("=> "),
         );
         let delayed = bar.clone();
-        std::thread::spawn(move || {
+        // Under a thread limit the workers may start and this thread not: then no bar, not a
+        // panic (the bar only shows progress).
+        let _ = std::thread::Builder::new().spawn(move || {
             std::thread::sleep(Duration::from_secs(1));
             if !delayed.is_finished() {
                 delayed.set_draw_target(ProgressDrawTarget::stderr());

@@ -1,10 +1,12 @@
 //! The malformed-input corpus, `tests/data/bad/`: every file breaks one rule of a valid
-//! scenario and says, in its first line (`# expect: ...`), the fragment its refusal must
-//! contain. Each is refused with exit code 2, a message naming the file, no panic and nothing
-//! written. Beside it, the inputs that are not scenario files at all (a device, a folder, a
-//! file past the size limit) and outputs that cannot be written, all refused before any work;
-//! a failing solver that no longer takes the others' results with it; and a relative bound on
-//! a quantity the reference holds at zero, reported as undefined.
+//! scenario (or, under `sweep/`, of a valid sweep) and says, in its first line
+//! (`# expect: ...`), the fragment its refusal must contain. Each is refused with exit code 2,
+//! a message naming the file, no panic and nothing written. Beside it, the inputs that are not
+//! scenario files at all (a device, a folder, a file past the size limit, a file that is not
+//! text) and outputs that cannot be written, all refused before any work; messages that quote
+//! at most a clipped, escaped excerpt of what a file holds; a failing solver that no longer
+//! takes the others' results with it; and a relative bound on a quantity the reference holds
+//! at zero, reported as undefined.
 
 use std::path::{Path, PathBuf};
 
@@ -18,27 +20,58 @@ fn stderr_of(assert: &assert_cmd::assert::Assert) -> String {
     String::from_utf8_lossy(&assert.get_output().stderr).into_owned()
 }
 
-#[test]
-fn every_file_of_the_corpus_is_refused_with_its_message() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+/// The corpus files in `tests/data/bad/<under>`, each with the fragment its first line
+/// expects; read as bytes, since some are not text on purpose.
+fn corpus(under: &str) -> Vec<(PathBuf, String)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/bad")
+        .join(under);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
+    files
+        .into_iter()
+        .map(|file| {
+            let text = String::from_utf8_lossy(&std::fs::read(&file).unwrap()).into_owned();
+            let expect = text
+                .lines()
+                .next()
+                .and_then(|l| l.strip_prefix("# expect: "))
+                .unwrap_or_else(|| panic!("{}: no `# expect:` first line", file.display()))
+                .to_string();
+            (file, expect)
+        })
+        .collect()
+}
+
+#[test]
+fn every_file_of_the_corpus_is_refused_with_its_message() {
+    let files = corpus("");
     assert!(files.len() >= 40, "the corpus holds {} files", files.len());
+    refused_with_their_messages("run", &files);
+}
+
+#[test]
+fn every_sweep_file_of_the_corpus_is_refused_with_its_message() {
+    let files = corpus("sweep");
+    assert!(
+        files.len() >= 9,
+        "the sweep corpus holds {} files",
+        files.len()
+    );
+    refused_with_their_messages("sweep", &files);
+}
+
+fn refused_with_their_messages(command: &str, files: &[(PathBuf, String)]) {
     let out = tempfile::tempdir().unwrap();
-    for file in &files {
-        let text = std::fs::read_to_string(file).unwrap();
-        let expect = text
-            .lines()
-            .next()
-            .and_then(|l| l.strip_prefix("# expect: "))
-            .unwrap_or_else(|| panic!("{}: no `# expect:` first line", file.display()));
+    for (file, expect) in files {
+        let expect = expect.as_str();
         let target = out.path().join("out");
         let assert = solidpend()
-            .arg("run")
+            .arg(command)
             .arg(file)
             .arg("--out")
             .arg(&target)
@@ -96,6 +129,92 @@ fn inputs_that_are_not_scenario_files_are_refused_before_reading_them() {
         .assert()
         .code(2);
     assert!(stderr_of(&assert).contains("not a regular file"));
+}
+
+/// A path may name anything: a file of secrets, the process environment, a line of escape
+/// sequences. A message names what is wrong with at most a clipped excerpt of a line
+/// (80 characters, `scenario::EXCERPT_CHARS`) with control characters escaped, and a file
+/// that is not text is refused before it is parsed, quoting nothing.
+#[test]
+fn messages_quote_at_most_a_clipped_escaped_excerpt_of_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let refusal = |args: &[&std::ffi::OsStr]| {
+        let assert = solidpend()
+            .env("SOLIDPEND_PROBE", "environment-secret")
+            .args(args)
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .assert()
+            .code(2);
+        assert!(!dir.path().join("out").exists());
+        stderr_of(&assert)
+    };
+    // A line shaped like /etc/shadow's, behind a symlink, as a scenario and as a sweep's base.
+    let hash = "x".repeat(86);
+    let secret_line = format!("root:$6$salt${hash}:19000:0:99999:7:::");
+    let secret = dir.path().join("secret");
+    std::fs::write(
+        &secret,
+        format!("{secret_line}\nbin:*:19000:0:99999:7:::\n"),
+    )
+    .unwrap();
+    let link = dir.path().join("shadow.toml");
+    std::os::unix::fs::symlink(&secret, &link).unwrap();
+    let sweep = dir.path().join("sweep.toml");
+    let sweep_of = |base: &str| {
+        std::fs::write(
+            &sweep,
+            format!(
+                "base = {base:?}\nsolvers = [\"rk4\"]\n[[axis]]\nkey = \"g\"\nvalues = [9.81]\n"
+            ),
+        )
+        .unwrap();
+    };
+    sweep_of("shadow.toml");
+    for args in [
+        vec!["run".as_ref(), link.as_os_str()],
+        vec!["sweep".as_ref(), sweep.as_os_str()],
+    ] {
+        let err = refusal(&args);
+        assert!(err.contains("line 1, column"), "{err}");
+        assert!(
+            !err.contains(&secret_line),
+            "the whole line is quoted: {err}"
+        );
+        assert!(!err.contains(&hash), "the whole hash is quoted: {err}");
+        assert!(!err.contains("bin:*"), "another line is quoted: {err}");
+    }
+    // The environment, NUL-separated in one line: refused as not text, nothing of it quoted.
+    sweep_of("/proc/self/environ");
+    let err = refusal(&["sweep".as_ref(), sweep.as_os_str()]);
+    assert!(
+        err.contains("not a text file (a NUL byte at byte offset"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("environment-secret") && !err.contains('\0'),
+        "{err}"
+    );
+    // Escape sequences that would clear the terminal, and a value 1000 characters long.
+    let scenario = dir.path().join("odd.toml");
+    for (text, absent, present) in [
+        (
+            "name = \"odd\"\ng = \"\x1b[2J\x1b[H\"\n".to_string(),
+            "\x1b",
+            "\\u{1b}[2J",
+        ),
+        (
+            format!("name = \"odd\"\ng = \"{}\"\n", "v".repeat(1000)),
+            &*"v".repeat(81),
+            "v...",
+        ),
+    ] {
+        std::fs::write(&scenario, &text).unwrap();
+        let err = refusal(&["run".as_ref(), scenario.as_os_str()]);
+        assert!(err.contains("odd.toml: "), "{err}");
+        assert!(!err.contains(absent), "{err:?}");
+        assert!(err.contains(present), "{err:?}");
+    }
 }
 
 #[test]

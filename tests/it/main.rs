@@ -14,6 +14,7 @@ mod engine;
 mod goldens;
 mod helpers;
 mod layering;
+mod limits;
 mod model;
 mod output;
 mod periodic;
