@@ -173,12 +173,15 @@ fn convergence_levels_obey_the_step_limit_of_run_convergence() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
         stderr_of(&assert)
     };
-    let run = refusal(&["run", "--convergence", "6"]);
-    assert!(
-        run.contains("--convergence = 6: gives rk4 1.600e9 steps at its finest dt = 6.25e-7 s; at most 1e9 are allowed"),
-        "{run}"
-    );
+    // The study first: the old build ran it without bound (the timeout ends it).
     let study = refusal(&["convergence", "--levels", "6"]);
+    assert!(
+        study.contains(
+            "--levels = 6: gives rk4 1.600e9 steps at its finest dt = 6.25e-7 s; at most 1e9 are allowed"
+        ),
+        "{study}"
+    );
+    let run = refusal(&["run", "--convergence", "6"]);
     assert_eq!(study, run.replace("--convergence = 6", "--levels = 6"));
     let beside = refusal(&["convergence", "--solver", "paper-ode", "--levels", "6"]);
     assert_eq!(beside, study);
