@@ -10,7 +10,6 @@ use serde::Serialize;
 use crate::analysis::convergence::{self, Convergence};
 use crate::analysis::{Prepared, ReferenceRun};
 use crate::error::{InputError, SolveError};
-use crate::scenario::Scenario;
 use crate::spec::{SolverId, SolverKind, SolverSpec};
 
 /// The levels a study may take: at least three for a self-convergence order; each doubles the
@@ -38,17 +37,23 @@ pub enum StudyError {
     Solve(#[from] SolveError),
 }
 
-/// Refuses, before any work, a study that cannot be made: `solver` not configured or without a
-/// fixed step, `levels` outside [`STUDY_LEVELS`], or a finest level of `solver` or of a solver
-/// refined beside it (rk4 and the engine formulations, for the work-precision plot) past the
-/// step limit every run obeys (`run --convergence` applies the same).
-pub fn check(sc: &Scenario, solver: SolverId, levels: u32) -> Result<(), InputError> {
-    let spec = sc.find_solver(solver).ok_or_else(|| InputError::Argument {
-        message: format!(
-            "--solver: scenario `{}` does not configure `{solver}`",
-            sc.name
-        ),
-    })?;
+/// Refuses, before any work, a study that cannot be made (`solver` not among the scenario
+/// `name`'s `solvers`, or without a fixed step; `levels` outside [`STUDY_LEVELS`]), and
+/// otherwise returns the solvers it refines: `solver`, and rk4 and the engine formulations
+/// for the work-precision plot. Their finest levels must then pass
+/// `Scenario::check_study_steps`, the step limit `run --convergence` applies.
+pub fn refined(
+    name: &str,
+    solvers: &[SolverSpec],
+    solver: SolverId,
+    levels: u32,
+) -> Result<Vec<SolverId>, InputError> {
+    let spec = solvers
+        .iter()
+        .find(|s| s.id() == solver)
+        .ok_or_else(|| InputError::Argument {
+            message: format!("--solver: scenario `{name}` does not configure `{solver}`"),
+        })?;
     if spec.dt_s().is_none() {
         return Err(InputError::Argument {
             message: format!("--solver: `{solver}` has no fixed step to refine"),
@@ -63,15 +68,14 @@ pub fn check(sc: &Scenario, solver: SolverId, levels: u32) -> Result<(), InputEr
             ),
         });
     }
-    let refined: Vec<SolverId> = std::iter::once(solver)
+    Ok(std::iter::once(solver)
         .chain(
-            sc.solvers
+            solvers
                 .iter()
                 .map(SolverSpec::id)
                 .filter(|&id| in_work_plot(id)),
         )
-        .collect();
-    sc.check_study_steps("--levels", levels, &refined)
+        .collect())
 }
 
 /// Whether solver `id` is refined beside the studied one, for the work-precision plot.
@@ -82,10 +86,11 @@ fn in_work_plot(id: SolverId) -> bool {
 /// Runs the study of `solver` over `levels` halvings of its configured dt.
 pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study, StudyError> {
     let sc = &prepared.scenario;
-    check(sc, solver, levels)?;
+    let ids = refined(&sc.name, &sc.solvers, solver, levels)?;
+    sc.check_study_steps("--levels", levels, &ids)?;
     let spec = sc
         .find_solver(solver)
-        .expect("check() found the solver configured");
+        .expect("refined() found the solver configured");
     let problem = prepared.problem();
     let reference = ReferenceRun::run(&sc.solvers[0], &problem, None)?;
     let yardstick = convergence::yardstick(&problem, &sc.solvers[0], &reference.states)?;

@@ -117,7 +117,9 @@ pub(super) fn convergence_command(
     super::check_writable(out, "--out")?;
     let scenario = Scenario::load(path)?;
     // Every refusal before any work, the periodic orbit's search included.
-    solidpend::convergence::check(&scenario, solver, levels)?;
+    let refined =
+        solidpend::convergence::refined(&scenario.name, &scenario.solvers, solver, levels)?;
+    scenario.check_study_steps("--levels", levels, &refined)?;
     let prepared = analysis::prepare(scenario, Some(&[]))?;
     let study = solidpend::convergence::study(&prepared, solver, levels).map_err(|e| match e {
         StudyError::Input(e) => CliError::Input(e),

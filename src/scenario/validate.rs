@@ -223,6 +223,18 @@ pub(super) fn convergence(
     Ok(Some(levels as u32))
 }
 
+/// `v` to four significant digits, trailing zeros dropped (`1.6e9`, not the
+/// `1.5999999999999998e9` that 1000 s / 2e-5 s x 32 gives in binary).
+fn significant(v: f64) -> String {
+    let s = format!("{v:.3e}");
+    match s.split_once('e') {
+        Some((m, e)) if m.contains('.') => {
+            format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => s,
+    }
+}
+
 /// The step limit of a convergence study of `levels` levels: each refined solver's finest
 /// level, at dt/2^(levels-1), may take at most [`MAX_STEPS`] steps over `duration_s`.
 pub(super) fn finest_steps<'a>(
@@ -241,8 +253,9 @@ pub(super) fn finest_steps<'a>(
                     key,
                     levels,
                     format!(
-                        "gives {} {steps:.3e} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
+                        "gives {} {} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
                         s.id(),
+                        significant(steps),
                         dt / finest
                     ),
                 ));

@@ -35,7 +35,8 @@ fn every_cited_document_is_in_the_repository() {
     }
     let mut cited = 0;
     for file in &all {
-        let text = std::fs::read_to_string(file).unwrap();
+        // Lossy: the bad-input corpus holds a file that is not UTF-8 on purpose.
+        let text = String::from_utf8_lossy(&std::fs::read(file).unwrap()).into_owned();
         assert!(
             !text.contains(concat!("notes", "/")),
             "{} cites the shared notes, which are outside the repository",

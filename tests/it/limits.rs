@@ -177,7 +177,7 @@ fn convergence_levels_obey_the_step_limit_of_run_convergence() {
     let study = refusal(&["convergence", "--levels", "6"]);
     assert!(
         study.contains(
-            "--levels = 6: gives rk4 1.600e9 steps at its finest dt = 6.25e-7 s; at most 1e9 are allowed"
+            "--levels = 6: gives rk4 1.6e9 steps at its finest dt = 6.25e-7 s; at most 1e9 are allowed"
         ),
         "{study}"
     );
