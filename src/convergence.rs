@@ -37,20 +37,27 @@ pub enum StudyError {
     Solve(#[from] SolveError),
 }
 
-/// Runs the study of `solver` over `levels` halvings of its configured dt.
-pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study, StudyError> {
-    let sc = &prepared.scenario;
-    let spec = sc.find_solver(solver).ok_or_else(|| InputError::Argument {
-        message: format!(
-            "--solver: scenario `{}` does not configure `{solver}`",
-            sc.name
-        ),
-    })?;
+/// Refuses, before any work, a study that cannot be made (`solver` not among the scenario
+/// `name`'s `solvers`, or without a fixed step; `levels` outside [`STUDY_LEVELS`]), and
+/// otherwise returns the solvers it refines: `solver`, and rk4 and the engine formulations
+/// for the work-precision plot. Their finest levels must then pass
+/// `Scenario::check_study_steps`, the step limit `run --convergence` applies.
+pub fn refined(
+    name: &str,
+    solvers: &[SolverSpec],
+    solver: SolverId,
+    levels: u32,
+) -> Result<Vec<SolverId>, InputError> {
+    let spec = solvers
+        .iter()
+        .find(|s| s.id() == solver)
+        .ok_or_else(|| InputError::Argument {
+            message: format!("--solver: scenario `{name}` does not configure `{solver}`"),
+        })?;
     if spec.dt_s().is_none() {
         return Err(InputError::Argument {
             message: format!("--solver: `{solver}` has no fixed step to refine"),
-        }
-        .into());
+        });
     }
     if !STUDY_LEVELS.contains(&levels) {
         return Err(InputError::Argument {
@@ -59,9 +66,31 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
                 STUDY_LEVELS.start(),
                 STUDY_LEVELS.end()
             ),
-        }
-        .into());
+        });
     }
+    Ok(std::iter::once(solver)
+        .chain(
+            solvers
+                .iter()
+                .map(SolverSpec::id)
+                .filter(|&id| in_work_plot(id)),
+        )
+        .collect())
+}
+
+/// Whether solver `id` is refined beside the studied one, for the work-precision plot.
+fn in_work_plot(id: SolverId) -> bool {
+    id == SolverId::Rk4 || matches!(id.kind(), SolverKind::Engine { .. })
+}
+
+/// Runs the study of `solver` over `levels` halvings of its configured dt.
+pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study, StudyError> {
+    let sc = &prepared.scenario;
+    let ids = refined(&sc.name, &sc.solvers, solver, levels)?;
+    sc.check_study_steps("--levels", levels, &ids)?;
+    let spec = sc
+        .find_solver(solver)
+        .expect("refined() found the solver configured");
     let problem = prepared.problem();
     let reference = ReferenceRun::run(&sc.solvers[0], &problem, None)?;
     let yardstick = convergence::yardstick(&problem, &sc.solvers[0], &reference.states)?;
@@ -79,7 +108,7 @@ pub fn study(prepared: &Prepared, solver: SolverId, levels: u32) -> Result<Study
     let work = sc
         .solvers
         .iter()
-        .filter(|s| s.id() == SolverId::Rk4 || matches!(s.id().kind(), SolverKind::Engine { .. }))
+        .filter(|s| in_work_plot(s.id()))
         .map(|s| {
             let c = if s.id() == solver {
                 main.clone()

@@ -118,6 +118,10 @@ pub(super) fn convergence_command(
     super::check_writable(out, "--out")?;
     output::check_names(out)?;
     let scenario = Scenario::load(path)?;
+    // Every refusal before any work, the periodic orbit's search included.
+    let refined =
+        solidpend::convergence::refined(&scenario.name, &scenario.solvers, solver, levels)?;
+    scenario.check_study_steps("--levels", levels, &refined)?;
     let name = scenario.name.clone();
     // Beside the scenario's folder, never in it: `run` replaces DIR/<name>/ whole and would
     // delete them. One file per solver and plot, so studies of several solvers coexist in a

@@ -219,24 +219,50 @@ pub(super) fn convergence(
             ),
         ));
     }
-    let finest = 2f64.powi(levels as i32 - 1);
-    for s in &sc.solvers {
+    finest_steps(c, key, levels as u32, sc.time.duration_s(), &sc.solvers)?;
+    Ok(Some(levels as u32))
+}
+
+/// `v` to four significant digits, trailing zeros dropped (`1.6e9`, not the
+/// `1.5999999999999998e9` that 1000 s / 2e-5 s x 32 gives in binary).
+fn significant(v: f64) -> String {
+    let s = format!("{v:.3e}");
+    match s.split_once('e') {
+        Some((m, e)) if m.contains('.') => {
+            format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => s,
+    }
+}
+
+/// The step limit of a convergence study of `levels` levels: each refined solver's finest
+/// level, at dt/2^(levels-1), may take at most [`MAX_STEPS`] steps over `duration_s`.
+pub(super) fn finest_steps<'a>(
+    c: &Check,
+    key: &str,
+    levels: u32,
+    duration_s: f64,
+    solvers: impl IntoIterator<Item = &'a SolverSpec>,
+) -> Result<(), InputError> {
+    let finest = 2f64.powi(levels.saturating_sub(1).min(1023) as i32);
+    for s in solvers {
         if let Some(dt) = s.dt_s() {
-            let steps = sc.time.duration_s() / dt * finest;
+            let steps = duration_s / dt * finest;
             if steps > MAX_STEPS {
                 return Err(c.invalid(
                     key,
                     levels,
                     format!(
-                        "gives {} {steps:e} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
+                        "gives {} {} steps at its finest dt = {:e} s; at most {MAX_STEPS:e} are allowed",
                         s.id(),
+                        significant(steps),
                         dt / finest
                     ),
                 ));
             }
         }
     }
-    Ok(Some(levels as u32))
+    Ok(())
 }
 
 /// The longest scenario or sweep name: it names a folder, and a file name may hold 255

@@ -17,6 +17,7 @@ mod goldens;
 mod helpers;
 mod interrupts;
 mod layering;
+mod limits;
 mod model;
 mod output;
 mod periodic;
