@@ -11,7 +11,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use solidpend::error::{InputError, OutputError};
 use solidpend::output::{self, Journal};
 use solidpend::render;
-use solidpend::sweep::{self, Plan, Record, Row, Shard, Timing, rows};
+
+use solidpend::sweep::journal::{self, Key, Sources};
+use solidpend::sweep::summary::Entry;
+use solidpend::sweep::{self, Plan, Record, Shard, Timing, rows};
 
 use super::progress::Progress;
 use super::{CliError, Format};
@@ -23,40 +26,82 @@ fn argument(message: String) -> CliError {
     CliError::Input(InputError::Argument { message })
 }
 
-/// `--shard K/N` or `--shard slurm` (K and N from the Slurm job array's variables).
-fn shard(arg: Option<&str>) -> Result<Shard, CliError> {
-    let Some(arg) = arg else {
-        return Ok(Shard::All);
+/// A `--shard` as given: which points, and what to name when its N does not fit the sweep.
+struct ShardArg {
+    shard: Shard,
+    /// "--shard 3/8" or "$SLURM_ARRAY_TASK_COUNT = 8".
+    n_from: String,
+}
+
+/// One Slurm variable as a whole number; an unset or malformed one is refused by name.
+fn slurm_var(name: &str) -> Result<Option<usize>, CliError> {
+    let Ok(v) = std::env::var(name) else {
+        return Ok(None);
     };
-    let (k, n) = if arg == "slurm" {
-        let var = |name: &str| -> Result<usize, CliError> {
-            let v = std::env::var(name).map_err(|_| {
-                argument(format!(
-                    "--shard slurm: ${name} is not set; run inside a Slurm job array \
-                     (sbatch --array=1-N), or give --shard K/N"
-                ))
-            })?;
-            v.parse().map_err(|_| {
-                argument(format!(
-                    "--shard slurm: ${name} = {v:?} is not a whole number"
-                ))
-            })
-        };
-        let (id, min, count) = (
-            var("SLURM_ARRAY_TASK_ID")?,
-            var("SLURM_ARRAY_TASK_MIN")?,
-            var("SLURM_ARRAY_TASK_COUNT")?,
-        );
-        let step = match std::env::var("SLURM_ARRAY_TASK_STEP") {
-            Ok(v) => v.parse().unwrap_or(1).max(1),
-            Err(_) => 1,
-        };
-        if id < min || (id - min) % step != 0 {
-            return Err(argument(format!(
-                "--shard slurm: task id {id} is not on the array min {min}, step {step}"
-            )));
-        }
-        ((id - min) / step + 1, count)
+    v.trim().parse().map(Some).map_err(|_| {
+        argument(format!(
+            "--shard slurm: ${name} = {}: not a whole number",
+            rows::clip(&v)
+        ))
+    })
+}
+
+/// K and N from a Slurm job array: task `id` of an array from `min` by `step`, `count` tasks.
+/// Every step is checked (a task id near 2^64 must not wrap around to shard 0).
+fn slurm_shard() -> Result<(usize, usize), CliError> {
+    let need = |name: &str| -> Result<usize, CliError> {
+        slurm_var(name)?.ok_or_else(|| {
+            argument(format!(
+                "--shard slurm: ${name} is not set; run inside a Slurm job array \
+                 (sbatch --array=1-N), or give --shard K/N"
+            ))
+        })
+    };
+    let (id, min, count) = (
+        need("SLURM_ARRAY_TASK_ID")?,
+        need("SLURM_ARRAY_TASK_MIN")?,
+        need("SLURM_ARRAY_TASK_COUNT")?,
+    );
+    let step = slurm_var("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
+    if step == 0 {
+        return Err(argument(
+            "--shard slurm: $SLURM_ARRAY_TASK_STEP = 0: an array's step is at least 1".into(),
+        ));
+    }
+    if count == 0 {
+        return Err(argument(
+            "--shard slurm: $SLURM_ARRAY_TASK_COUNT = 0: an array has at least one task".into(),
+        ));
+    }
+    let off_array = || {
+        argument(format!(
+            "--shard slurm: $SLURM_ARRAY_TASK_ID = {id} is not a task of the array from \
+             $SLURM_ARRAY_TASK_MIN = {min} by step {step} with $SLURM_ARRAY_TASK_COUNT = {count} \
+             tasks"
+        ))
+    };
+    let from_min = id.checked_sub(min).ok_or_else(off_array)?;
+    if from_min % step != 0 {
+        return Err(off_array());
+    }
+    let k = (from_min / step).checked_add(1).ok_or_else(off_array)?;
+    if k > count {
+        return Err(off_array());
+    }
+    Ok((k, count))
+}
+
+/// `--shard K/N` or `--shard slurm` (K and N from the Slurm job array's variables).
+fn shard(arg: Option<&str>) -> Result<ShardArg, CliError> {
+    let Some(arg) = arg else {
+        return Ok(ShardArg {
+            shard: Shard::All,
+            n_from: String::new(),
+        });
+    };
+    let ((k, n), n_from) = if arg == "slurm" {
+        let (k, n) = slurm_shard()?;
+        ((k, n), format!("$SLURM_ARRAY_TASK_COUNT = {n}"))
     } else {
         let parsed = arg.split_once('/').and_then(|(k, n)| {
             Some((
@@ -64,18 +109,37 @@ fn shard(arg: Option<&str>) -> Result<Shard, CliError> {
                 n.trim().parse::<usize>().ok()?,
             ))
         });
-        parsed.ok_or_else(|| {
+        let kn = parsed.ok_or_else(|| {
             argument(format!(
-                "--shard {arg:?}: expected K/N with whole numbers (for example 2/8), or `slurm`"
+                "--shard {}: expected K/N with whole numbers (for example 2/8), or `slurm`",
+                rows::clip(arg)
             ))
-        })?
+        })?;
+        (kn, format!("--shard {}/{}", kn.0, kn.1))
     };
     if n == 0 || k == 0 || k > n {
         return Err(argument(format!(
             "--shard {arg}: shard {k} of {n} does not exist; K runs from 1 to N"
         )));
     }
-    Ok(Shard::Of { k, n })
+    Ok(ShardArg {
+        shard: Shard::Of { k, n },
+        n_from,
+    })
+}
+
+/// A shard's N against the sweep: more shards than points would leave shards empty, and a
+/// merge would look for them all.
+fn check_split(plan: &Plan, n: usize, n_from: &str) -> Result<(), CliError> {
+    let points = plan.sweep.len();
+    if n > points {
+        return Err(argument(format!(
+            "{n_from}: the sweep {} has {points} points, so it splits into at most {points} \
+             shards",
+            plan.record.sweep_file
+        )));
+    }
+    Ok(())
 }
 
 /// Checks `folder` against a sweep that may have started it; `Ok(true)` when it did.
@@ -90,6 +154,11 @@ fn check_record(folder: &Path, plan: &Plan) -> Result<bool, CliError> {
             path.display()
         ))
     })?;
+    // The same record makes the same plan: building every point again costs as much as the
+    // plan did (half a minute at 10^6 points).
+    if sweep::same_sweep(&record, &plan.record) {
+        return Ok(true);
+    }
     let started = sweep::plan(record).map_err(|e| {
         argument(format!(
             "{} records a sweep this version cannot rebuild ({e}); use another --out",
@@ -120,26 +189,103 @@ fn journal_paths(folder: &Path, shard: Shard) -> (PathBuf, PathBuf) {
     }
 }
 
-/// The complete rows already in a journal, restricted to `shard`'s points.
-fn kept_rows(plan: &Plan, path: &Path, shard: Shard) -> Result<Vec<Row>, CliError> {
-    let Some(bytes) = output::read_if_exists(path)? else {
-        return Ok(Vec::new());
-    };
-    let rows = rows::decode(&plan.sweep, &bytes, &path.display().to_string())
-        .map_err(|e| argument(format!("{e}; move the file aside to start afresh")))?;
-    Ok(sweep::complete(&plan.sweep, rows)
-        .into_iter()
-        .filter(|r| shard.contains(r.point))
-        .collect())
+/// The sidecar that stamps shard `k` of `n` with its sweep's identity ([`Plan::identity`]):
+/// beside the journal rather than in it, so that the journal's bytes stay what a whole sweep
+/// writes.
+fn identity_path(folder: &Path, k: usize, n: usize) -> PathBuf {
+    folder.join("shards").join(format!("{k}-of-{n}.id"))
 }
 
-fn kept_timings(path: &Path, done: &BTreeSet<usize>) -> Result<Vec<Timing>, CliError> {
-    Ok(output::read_if_exists(path)?
-        .map(|b| rows::decode_timing(&b))
-        .unwrap_or_default()
-        .into_iter()
-        .filter(|t| done.contains(&t.point))
-        .collect())
+/// Refuses shard `k` of `n` unless its stamp is this sweep's.
+fn check_identity(plan: &Plan, folder: &Path, k: usize, n: usize) -> Result<(), CliError> {
+    let path = identity_path(folder, k, n);
+    let found = output::read_if_exists(&path)?;
+    let found = found.as_deref().map(String::from_utf8_lossy);
+    let found = found.as_deref().map(str::trim);
+    if found == Some(plan.identity().as_str()) {
+        return Ok(());
+    }
+    let journal = journal_paths(folder, Shard::Of { k, n }).0;
+    Err(argument(format!(
+        "{}: shard {k} of {n} is not of this sweep: {} {}; it was run from another sweep file, \
+         base scenario or build than {} ({}). Move it aside and rerun it with --shard {k}/{n}",
+        journal.display(),
+        path.display(),
+        match found {
+            None => "is missing".to_string(),
+            Some(id) => format!("holds {}", rows::clip(id)),
+        },
+        plan.record.sweep_file,
+        plan.record.base_file
+    )))
+}
+
+fn read_error(e: journal::ReadError) -> CliError {
+    match e {
+        journal::ReadError::Input(e) => CliError::Input(e),
+        journal::ReadError::Io(e) => CliError::Output(e),
+    }
+}
+
+/// The keys of the complete points already in a journal, restricted to `shard`'s points,
+/// every row checked ([`sweep::check`]). A row that fails is refused rather than dropped and
+/// recomputed: a kill cuts at most the last line, which is dropped, so a bad row was edited or
+/// written by something else, and the file is the user's to look at, not ours to rewrite.
+fn kept_keys(plan: &Plan, path: &Path, shard: Shard, index: u32) -> Result<Vec<Key>, CliError> {
+    let Some(file) = output::open_if_exists(path)? else {
+        return Ok(Vec::new());
+    };
+    let mut keys = Vec::new();
+    journal::scan(
+        plan,
+        &file,
+        &path.display().to_string(),
+        index,
+        &|p| shard.contains(p),
+        &mut keys,
+    )
+    .map_err(read_error)?;
+    journal::complete(plan, &mut keys);
+    Ok(keys)
+}
+
+/// Which points `keys` cover, by 1-based point (index 0 unused).
+fn covered(plan: &Plan, keys: &[Key]) -> Vec<bool> {
+    let mut done = vec![false; plan.sweep.len() + 1];
+    for k in keys {
+        done[k.entry.point()] = true;
+    }
+    done
+}
+
+/// The timings of a journal's `done` points, streamed (a cut-short last line dropped).
+fn kept_timings(path: &Path, done: &[bool], out: &mut Vec<Timing>) -> Result<(), CliError> {
+    use std::io::BufRead as _;
+    let Some(file) = output::open_if_exists(path)? else {
+        return Ok(());
+    };
+    let err = |source| OutputError {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = Vec::new();
+    let mut first = true;
+    loop {
+        line.clear();
+        if reader.read_until(b'\n', &mut line).map_err(err)? == 0 {
+            break;
+        }
+        if std::mem::take(&mut first) || line.last() != Some(&b'\n') {
+            continue;
+        }
+        if let Some(t) = rows::decode_timing_line(&line)
+            && done.get(t.point).copied().unwrap_or(false)
+        {
+            out.push(t);
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn sweep_command(
@@ -149,40 +295,64 @@ pub(super) fn sweep_command(
     shard_arg: Option<&str>,
     format: Format,
 ) -> Result<(), CliError> {
-    let shard = shard(shard_arg)?;
+    let ShardArg { shard, n_from } = shard(shard_arg)?;
     let pool = super::pool(jobs)?;
     super::check_writable(out, "--out")?;
     let plan = sweep::plan(sweep::read(path)?)?;
+    if let Shard::Of { n, .. } = shard {
+        check_split(&plan, n, &n_from)?;
+    }
     let folder = out.join(&plan.sweep.name);
     let resumed = check_record(&folder, &plan)?;
     let (points_path, timing_path) = journal_paths(&folder, shard);
     // Rows are kept only from a folder this same sweep started: without its record, a journal
     // there may come from anything (an older build's committed report, say) and is replaced.
     let kept = if resumed {
-        kept_rows(&plan, &points_path, shard)?
+        if let Shard::Of { k, n } = shard
+            && points_path.exists()
+        {
+            check_identity(&plan, &folder, k, n)?;
+        }
+        kept_keys(&plan, &points_path, shard, 0)?
     } else {
         Vec::new()
     };
-    let done: BTreeSet<usize> = kept.iter().map(|r| r.point).collect();
-    let timings = kept_timings(&timing_path, &done)?;
+    let done = covered(&plan, &kept);
+    let kept_points = kept.len() / plan.sweep.row_solvers().len();
+    let mut timings = Vec::new();
+    kept_timings(&timing_path, &done, &mut timings)?;
     // Everything is checked; from here on, files are written.
     if !resumed {
         let record = serde_json::to_vec_pretty(&plan.record).expect("serializable");
         output::write_file(&folder.join(RECORD), &record)?;
     }
-    let mut head = rows::header_line(&plan.sweep);
-    head.extend(rows::encode(&plan.sweep, &kept));
-    let journal = Journal::start(&points_path, &head)?;
+    if let Shard::Of { k, n } = shard {
+        output::write_file(
+            &identity_path(&folder, k, n),
+            format!("{}\n", plan.identity()).as_bytes(),
+        )?;
+    }
+    let sources = [points_path.clone()];
+    let journal = Journal::start_with(&points_path, |w| {
+        w.write_all(&rows::header_line(&plan.sweep))
+            .map_err(|source| OutputError {
+                path: points_path.display().to_string(),
+                source,
+            })?;
+        let name = points_path.display().to_string();
+        journal::copy(&plan, &kept, &mut Sources::new(&sources), w, &name, 0).map(|_| ())
+    })?;
+    drop(kept);
     let mut timing_head = rows::TIMING_HEADER.as_bytes().to_vec();
     timing_head.extend(rows::encode_timing(&timings));
+    drop(timings);
     let timing_journal = Journal::start(&timing_path, &timing_head)?;
+    drop(timing_head);
 
     let todo: Vec<usize> = (1..=plan.sweep.len())
-        .filter(|&i| shard.contains(i) && !done.contains(&i))
+        .filter(|&i| shard.contains(i) && !done[i])
         .collect();
-    let shard_points = (1..=plan.sweep.len())
-        .filter(|&i| shard.contains(i))
-        .count();
+    let shard_points = shard.count(plan.sweep.len());
     let progress = Progress::points(todo.len() as u64);
     let stop = AtomicBool::new(false);
     let failure: Mutex<Option<OutputError>> = Mutex::new(None);
@@ -205,59 +375,109 @@ pub(super) fn sweep_command(
     if let Some(e) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {
         return Err(e.into());
     }
+    drop((journal, timing_journal));
     match shard {
         Shard::All => finish(&plan, &folder, format),
         Shard::Of { k, n } => {
-            if format == Format::Text {
-                println!(
-                    "shard {k} of {n}: {shard_points} points ({} run now, {} kept from before) in {}",
+            match format {
+                Format::Text => println!(
+                    "shard {k} of {n}: {shard_points} points ({} run now, {kept_points} kept from \
+                     before) in {}",
                     todo.len(),
-                    done.len(),
                     points_path.display()
-                );
+                ),
+                Format::Json => println!(
+                    "{}",
+                    serde_json::to_string_pretty(&serde_json::json!({
+                        "shard": {
+                            "k": k,
+                            "n": n,
+                            "points": shard_points,
+                            "run_now": todo.len(),
+                            "kept": kept_points,
+                            "journal": points_path.display().to_string(),
+                        }
+                    }))
+                    .expect("serializable")
+                ),
             }
             Ok(())
         }
     }
 }
 
-/// Reads the finished journal(s), sorts them and writes points.csv, timing.csv, summary.json
-/// and the report.
+/// Reads the finished journal, sorts it and writes points.csv, timing.csv, summary.json and
+/// the report.
 fn finish(plan: &Plan, folder: &Path, format: Format) -> Result<(), CliError> {
     let (points_path, timing_path) = journal_paths(folder, Shard::All);
-    let rows = kept_rows(plan, &points_path, Shard::All)?;
-    let done: BTreeSet<usize> = rows.iter().map(|r| r.point).collect();
-    let mut timings = kept_timings(&timing_path, &done)?;
-    write_results(plan, folder, &rows, &mut timings, format)
+    let keys = kept_keys(plan, &points_path, Shard::All, 0)?;
+    let done = covered(plan, &keys);
+    let mut timings = Vec::new();
+    kept_timings(&timing_path, &done, &mut timings)?;
+    write_results(plan, folder, keys, &[points_path], timings, format)
 }
 
+/// Writes the results of `keys` (complete points, sorted, every row checked; their lines in
+/// `sources`) and `timings`. Only the keys and the timings are held, never the rows.
 fn write_results(
     plan: &Plan,
     folder: &Path,
-    rows: &[Row],
-    timings: &mut [Timing],
+    keys: Vec<Key>,
+    sources: &[PathBuf],
+    mut timings: Vec<Timing>,
     format: Format,
 ) -> Result<(), CliError> {
+    let done = covered(plan, &keys);
     let missing: Vec<usize> = (1..=plan.sweep.len())
-        .filter(|p| rows.binary_search_by_key(p, |r| r.point).is_err())
+        .filter(|&p| !done[p])
+        .take(10)
         .collect();
     if !missing.is_empty() {
+        let count = done[1..].iter().filter(|d| !**d).count();
         return Err(argument(format!(
-            "{}: {} of {} points have no complete rows (first: {:?})",
+            "{}: {count} of {} points have no complete rows (first: {missing:?})",
             folder.display(),
-            missing.len(),
             plan.sweep.len(),
-            &missing[..missing.len().min(10)]
         )));
     }
-    let mut points = rows::header_line(&plan.sweep);
-    points.extend(rows::encode(&plan.sweep, rows));
-    output::write_file(&folder.join("points.csv"), &points)?;
-    timings.sort_by_key(|t| (t.point, t.solver));
-    let mut timing = rows::TIMING_HEADER.as_bytes().to_vec();
-    timing.extend(rows::encode_timing(timings));
-    output::write_file(&folder.join("timing.csv"), &timing)?;
-    let summary = sweep::summary::summarize(&plan.sweep, rows);
+    drop(done);
+    let points_path = folder.join("points.csv");
+    let name = points_path.display().to_string();
+    let listed = output::write_file_with(&points_path, |w| {
+        w.write_all(&rows::header_line(&plan.sweep))
+            .map_err(|source| OutputError {
+                path: name.clone(),
+                source,
+            })?;
+        journal::copy(
+            plan,
+            &keys,
+            &mut Sources::new(sources),
+            w,
+            &name,
+            render::sweep::MAX_LISTED,
+        )
+    })?;
+    timings.sort_unstable_by_key(|t| (t.point, t.solver));
+    let timing_path = folder.join("timing.csv");
+    output::write_file_with(&timing_path, |w| {
+        let err = |source| OutputError {
+            path: timing_path.display().to_string(),
+            source,
+        };
+        w.write_all(rows::TIMING_HEADER.as_bytes()).map_err(err)?;
+        for chunk in timings.chunks(4096) {
+            w.write_all(&rows::encode_timing(chunk)).map_err(err)?;
+        }
+        Ok(())
+    })?;
+    drop(timings);
+    let entries: Vec<Entry> = keys.into_iter().map(|k| k.entry).collect();
+    let summary = sweep::summary::summarize(&plan.sweep, &entries);
+    let rows = render::sweep::Rows {
+        entries: &entries,
+        listed: &listed,
+    };
     for (name, bytes) in render::sweep::files(&plan.sweep, rows, &summary) {
         output::write_file(&folder.join(name), &bytes)?;
     }
@@ -273,6 +493,61 @@ fn write_results(
         ),
     }
     Ok(())
+}
+
+/// At most this many shard names are listed in a message; the rest are counted.
+const LISTED_SHARDS: usize = 5;
+
+/// `names` joined, at most [`LISTED_SHARDS`] of them and a count of the rest.
+fn some_of(names: impl Iterator<Item = String>, total: usize) -> String {
+    let shown: Vec<String> = names.take(LISTED_SHARDS).collect();
+    let more = total.saturating_sub(shown.len());
+    if more == 0 {
+        shown.join(", ")
+    } else {
+        format!("{} and {more} more", shown.join(", "))
+    }
+}
+
+/// The shards in `dir`: every `K-of-N.csv` (K and N whole numbers, 1 <= K <= N <= the sweep's
+/// points), refused by name otherwise. N is only ever compared, never counted up to.
+fn list_shards(plan: &Plan, dir: &Path) -> Result<Vec<(usize, usize)>, CliError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| {
+        argument(format!(
+            "{}: no shards to merge ({e}); run `solidpend sweep --shard K/N` first",
+            dir.display()
+        ))
+    })?;
+    let mut shards = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(stem) = name.strip_suffix(".csv") else {
+            continue;
+        };
+        if stem.ends_with(".timing") {
+            continue;
+        }
+        let Some((k, n)) = stem.split_once("-of-") else {
+            continue;
+        };
+        let file = dir.join(&name);
+        let (Ok(k), Ok(n)) = (k.parse::<usize>(), n.parse::<usize>()) else {
+            return Err(argument(format!(
+                "{}: {} is not a shard's name (K-of-N.csv, K and N whole numbers); move it aside",
+                dir.display(),
+                rows::clip(&name)
+            )));
+        };
+        if k == 0 || k > n {
+            return Err(argument(format!(
+                "{}: shard {k} of {n} does not exist (K runs from 1 to N); move it aside",
+                file.display()
+            )));
+        }
+        check_split(plan, n, &file.display().to_string())?;
+        shards.push((k, n));
+    }
+    Ok(shards)
 }
 
 /// `solidpend sweep-merge`: the shards of one sweep into its points.csv, summary and report.
@@ -309,23 +584,7 @@ pub(super) fn merge_command(
         (sweep::plan(record)?, target.to_path_buf())
     };
     let dir = folder.join("shards");
-    let mut shards: Vec<(usize, usize)> = Vec::new();
-    let entries = std::fs::read_dir(&dir).map_err(|e| {
-        argument(format!(
-            "{}: no shards to merge ({e}); run `solidpend sweep --shard K/N` first",
-            dir.display()
-        ))
-    })?;
-    for entry in entries.flatten() {
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if let Some(stem) = name.strip_suffix(".csv")
-            && !stem.ends_with(".timing")
-            && let Some((k, n)) = stem.split_once("-of-")
-            && let (Ok(k), Ok(n)) = (k.parse::<usize>(), n.parse::<usize>())
-        {
-            shards.push((k, n));
-        }
-    }
+    let shards = list_shards(&plan, &dir)?;
     let ns: BTreeSet<usize> = shards.iter().map(|s| s.1).collect();
     let n = match ns.len() {
         0 => {
@@ -335,50 +594,60 @@ pub(super) fn merge_command(
             )));
         }
         1 => *ns.first().expect("one"),
-        _ => {
+        count => {
             return Err(argument(format!(
                 "{}: shards of different splits ({}); keep one N",
                 dir.display(),
-                ns.iter()
-                    .map(|n| format!("of-{n}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                some_of(ns.iter().map(|n| format!("of-{n}")), count)
             )));
         }
     };
-    let missing: Vec<String> = (1..=n)
-        .filter(|k| !shards.contains(&(*k, n)))
-        .map(|k| format!("{k}-of-{n}.csv"))
-        .collect();
-    if !missing.is_empty() {
+    // n <= the sweep's points (list_shards), so this is bounded by the sweep, not a name.
+    let mut present = vec![false; n + 1];
+    for &(k, _) in &shards {
+        present[k] = true;
+    }
+    let count = present[1..].iter().filter(|p| !**p).count();
+    if count > 0 {
+        let missing = (1..=n)
+            .filter(|&k| !present[k])
+            .map(|k| format!("{k}-of-{n}.csv"));
         return Err(argument(format!(
-            "{}: missing shard(s) {}",
+            "{}: {count} of {n} shards missing: {}",
             dir.display(),
-            missing.join(", ")
+            some_of(missing, count)
         )));
     }
-    let mut rows = Vec::new();
+    drop(present);
+    let mut keys = Vec::new();
     let mut timings = Vec::new();
+    let mut sources = Vec::with_capacity(n);
     for k in 1..=n {
         let s = Shard::Of { k, n };
+        check_identity(&plan, &folder, k, n)?;
         let (p, t) = journal_paths(&folder, s);
-        let shard_rows = kept_rows(&plan, &p, s)?;
-        let have: BTreeSet<usize> = shard_rows.iter().map(|r| r.point).collect();
-        let lacking: Vec<usize> = (1..=plan.sweep.len())
-            .filter(|p| s.contains(*p) && !have.contains(p))
-            .collect();
-        if !lacking.is_empty() {
+        let index = u32::try_from(k - 1).expect("at most 10^6 shards");
+        let shard_keys = kept_keys(&plan, &p, s, index)?;
+        let have = covered(&plan, &shard_keys);
+        let expected = s.count(plan.sweep.len());
+        let complete = shard_keys.len() / plan.sweep.row_solvers().len();
+        if complete < expected {
+            let lacking: Vec<usize> = (k..=plan.sweep.len())
+                .step_by(n)
+                .filter(|&p| !have[p])
+                .take(10)
+                .collect();
             return Err(argument(format!(
-                "{}: shard {k} of {n} lacks {} of its points (first: {:?}); rerun it with \
-                 --shard {k}/{n} to finish it",
+                "{}: shard {k} of {n} lacks {} of its {expected} points (first: {lacking:?}); \
+                 rerun it with --shard {k}/{n} to finish it",
                 p.display(),
-                lacking.len(),
-                &lacking[..lacking.len().min(10)]
+                expected - complete,
             )));
         }
-        timings.extend(kept_timings(&t, &have)?);
-        rows.extend(shard_rows);
+        kept_timings(&t, &have, &mut timings)?;
+        keys.extend(shard_keys);
+        sources.push(p);
     }
-    rows.sort_by_key(|r| (r.point, r.solver));
-    write_results(&plan, &folder, &rows, &mut timings, format)
+    keys.sort_unstable_by_key(|k| (k.entry.point, k.entry.solver));
+    write_results(&plan, &folder, keys, &sources, timings, format)
 }

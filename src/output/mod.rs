@@ -249,6 +249,38 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     Ok(())
 }
 
+/// Writes one file atomically as [`write_file`] does, its contents streamed by `fill` (into a
+/// buffered writer) rather than held: a large sweep's sorted journal is copied line by line.
+pub fn write_file_with<T>(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn std::io::Write) -> Result<T, OutputError>,
+) -> Result<T, OutputError> {
+    let dir = match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(d) => d,
+        None => Path::new("."),
+    };
+    fs::create_dir_all(dir).map_err(err(dir))?;
+    if fs::symlink_metadata(path).is_ok_and(|m| m.is_dir()) {
+        return Err(err(path)(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "is a folder; give a file name",
+        )));
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let staging = tempfile::Builder::new()
+        .prefix(&format!(".{name}.partial-{}-", std::process::id()))
+        .tempfile_in(dir)
+        .map_err(err(dir))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, staging);
+    let out = fill(&mut w)?;
+    let staging = w.into_inner().map_err(|e| err(path)(e.into_error()))?;
+    staging.persist(path).map_err(|e| err(path)(e.error))?;
+    Ok(out)
+}
+
 /// An append-only file that rows are added to as they are computed: each [`Journal::append`]
 /// is one write of whole lines, flushed to the operating system before it returns, so a
 /// killed process leaves every finished batch in place (at worst a last line cut short,
@@ -274,6 +306,23 @@ impl Journal {
         })
     }
 
+    /// Starts `path` afresh as [`Journal::start`] does, its contents streamed by `fill`.
+    pub fn start_with(
+        path: &Path,
+        fill: impl FnOnce(&mut dyn std::io::Write) -> Result<(), OutputError>,
+    ) -> Result<Journal, OutputError> {
+        write_file_with(path, fill)?;
+        let file = fs::OpenOptions::new()
+            .append(true)
+            .custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC)
+            .open(path)
+            .map_err(err(path))?;
+        Ok(Journal {
+            file: std::sync::Mutex::new(file),
+            path: path.to_path_buf(),
+        })
+    }
+
     /// Appends `bytes` (whole lines) in one write.
     pub fn append(&self, bytes: &[u8]) -> Result<(), OutputError> {
         let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
@@ -284,6 +333,27 @@ impl Journal {
                 source,
             })
     }
+}
+
+/// `path` opened for reading, or `None` when it does not exist; anything but a regular file
+/// (a FIFO would block a reader forever) is refused.
+pub fn open_if_exists(path: &Path) -> Result<Option<fs::File>, OutputError> {
+    let file = match fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK | libc::O_CLOEXEC)
+        .open(path)
+    {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(source) => return Err(err(path)(source)),
+    };
+    if !file.metadata().map_err(err(path))?.is_file() {
+        return Err(err(path)(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        )));
+    }
+    Ok(Some(file))
 }
 
 /// The bytes of `path`, or `None` when it does not exist.

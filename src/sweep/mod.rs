@@ -6,6 +6,8 @@
 //! reduces the rows to what a report states (counts, slopes, regions). No I/O here beyond
 //! reading the input files; the caller journals the rows and writes the outputs.
 
+pub mod check;
+pub mod journal;
 pub mod point;
 pub mod rows;
 pub mod spec;
@@ -50,15 +52,30 @@ pub fn build() -> String {
 }
 
 /// A sweep with every point built and validated once. Points are not kept: a worker rebuilds
-/// the one it runs (microseconds), so memory does not grow with the number of points.
+/// the one it runs (microseconds), so memory does not grow with the number of points beyond
+/// eight bytes a point, the fingerprint of its groups that rows read back are checked against
+/// (rebuilding every point again to check a journal would double the time a finish takes).
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub sweep: Sweep,
     pub record: Record,
     base: Base,
+    fingerprints: Vec<u64>,
 }
 
 impl Plan {
+    /// The fingerprint ([`rows::groups_fingerprint`]) of point `index`'s groups (1-based).
+    pub fn groups_fingerprint(&self, index: usize) -> u64 {
+        self.fingerprints[index - 1]
+    }
+
+    /// The sweep's identity: a SHA-256 (hex) of the build, the sweep's text and its base's
+    /// text, stamped beside every shard so that a merge refuses a shard of another sweep of
+    /// the same name (another base, another build).
+    pub fn identity(&self) -> String {
+        identity(&self.record)
+    }
+
     /// Point `index` (1-based), built again; `plan` validated it, so this cannot fail.
     pub fn point(&self, index: usize) -> Point {
         self.base
@@ -101,14 +118,38 @@ pub fn plan(record: Record) -> Result<Plan, InputError> {
         stem.as_deref(),
     )?;
     let base = Base::new(&sweep, file, &record.base_text, &record.base_file)?;
+    let mut fingerprints = Vec::with_capacity(sweep.len());
     for i in 1..=sweep.len() {
-        base.point(&sweep, file, i)?;
+        let point = base.point(&sweep, file, i)?;
+        fingerprints.push(rows::groups_fingerprint(
+            &sweep,
+            &group_values(point.groups()),
+        ));
     }
     Ok(Plan {
         sweep,
         record,
         base,
+        fingerprints,
     })
+}
+
+/// See [`Plan::identity`]; each text is length-prefixed so that no two records hash alike by
+/// moving bytes from one text to the next.
+pub fn identity(record: &Record) -> String {
+    use sha2::Digest as _;
+    let mut h = sha2::Sha256::new();
+    for part in [&record.solidpend, &record.sweep_text, &record.base_text] {
+        h.update((part.len() as u64).to_le_bytes());
+        h.update(part.as_bytes());
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Whether two records make the same plan (the same build, file and texts), so that a
+/// folder's record need not be planned again (every point built) to be compared.
+pub fn same_sweep(a: &Record, b: &Record) -> bool {
+    a == b
 }
 
 /// The first difference between the sweep that started a folder and this one, if any, named
@@ -165,10 +206,20 @@ pub enum Shard {
 }
 
 impl Shard {
+    /// Whether 1-based `point` is one of this shard's (`k` and `n` are checked: 1 <= k <= n).
     pub fn contains(self, point: usize) -> bool {
         match self {
             Shard::All => true,
             Shard::Of { k, n } => (point - 1) % n == k - 1,
+        }
+    }
+
+    /// How many of `total` points are this shard's, counted without listing them.
+    pub fn count(self, total: usize) -> usize {
+        match self {
+            Shard::All => total,
+            Shard::Of { k, .. } if k > total => 0,
+            Shard::Of { k, n } => (total - k) / n + 1,
         }
     }
 }
@@ -318,27 +369,4 @@ pub fn run(plan: &Plan, indices: &[usize], stop: &AtomicBool, done: &(dyn Fn(Out
             done(evaluate(&plan.sweep, &plan.point(i)));
         }
     });
-}
-
-/// The points among `rows` that have every row a point needs (a journal cut short by a kill
-/// may end in a point with some rows written), and those rows, sorted by point and solver.
-pub fn complete(sweep: &Sweep, mut rows: Vec<Row>) -> Vec<Row> {
-    let solvers = sweep.row_solvers();
-    rows.sort_by_key(|r| (r.point, r.solver));
-    rows.dedup_by_key(|r| (r.point, r.solver));
-    let mut out = Vec::with_capacity(rows.len());
-    let mut i = 0;
-    while i < rows.len() {
-        let p = rows[i].point;
-        let j = rows[i..]
-            .iter()
-            .position(|r| r.point != p)
-            .map_or(rows.len(), |k| i + k);
-        let ids: Vec<SolverId> = rows[i..j].iter().map(|r| r.solver).collect();
-        if ids == solvers {
-            out.extend_from_slice(&rows[i..j]);
-        }
-        i = j;
-    }
-    out
 }

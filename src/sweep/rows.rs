@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::spec::{Metric, SolverId};
 
+use super::check::Bad;
 use super::spec::Sweep;
 
 /// What became of one solver at one point.
@@ -111,7 +112,8 @@ pub struct Timing {
     pub wall_s: f64,
 }
 
-const METRIC_COLUMNS: [&str; 8] = [
+/// The error columns, in order: `RowErrors` max_abs, relative, rms.
+pub const METRIC_COLUMNS: [&str; 8] = [
     "theta_max_abs",
     "phi_max_abs",
     "theta_dot_max_abs",
@@ -125,12 +127,28 @@ const METRIC_COLUMNS: [&str; 8] = [
 /// The axis columns that points.csv writes: every axis's name; a derived group named like an
 /// axis is not written twice (the axis column holds the requested value).
 fn group_columns(sweep: &Sweep) -> Vec<(usize, &'static str)> {
+    written_groups(sweep).collect()
+}
+
+/// The groups points.csv writes a column for, with their index in [`GROUP_COLUMNS`].
+pub fn written_groups(sweep: &Sweep) -> impl Iterator<Item = (usize, &'static str)> + '_ {
     GROUP_COLUMNS
         .iter()
         .enumerate()
         .filter(|(_, g)| !sweep.axes.iter().any(|a| a.name == **g))
         .map(|(i, g)| (i, *g))
-        .collect()
+}
+
+/// A fingerprint of the groups a row writes (their bits, in column order): what a plan keeps
+/// per point, eight bytes instead of the 56 of the groups, to check rows read back against.
+pub fn groups_fingerprint(sweep: &Sweep, groups: &[f64; 7]) -> u64 {
+    use sha2::Digest as _;
+    let mut h = sha2::Sha256::new();
+    for (i, _) in written_groups(sweep) {
+        h.update(groups[i].to_bits().to_le_bytes());
+    }
+    let d = h.finalize();
+    u64::from_le_bytes(d[..8].try_into().expect("a SHA-256 digest has 32 bytes"))
 }
 
 /// The header of points.csv.
@@ -144,7 +162,8 @@ pub fn header(sweep: &Sweep) -> Vec<String> {
     h
 }
 
-fn num(v: f64) -> String {
+/// A number as points.csv writes it: shortest round-trip, `NaN`, `inf`, `-inf`.
+pub fn num(v: f64) -> String {
     if v.is_nan() {
         "NaN".into()
     } else if v.is_infinite() {
@@ -207,16 +226,50 @@ pub fn encode_timing(timings: &[Timing]) -> Vec<u8> {
     out.into_bytes()
 }
 
-/// Rows read back from a journal. A last line cut short by a kill is dropped, not an error;
-/// anything else that does not parse is (`name` labels the file in the message).
+/// Rows read back from a journal held in memory (the tests' way; a sweep streams its
+/// journals through [`super::journal`]). A last line cut short by a kill is dropped, not an
+/// error; anything else that does not parse is (`name` labels the file in the message).
 pub fn decode(sweep: &Sweep, bytes: &[u8], name: &str) -> Result<Vec<Row>, String> {
     let complete = match bytes.iter().rposition(|&b| b == b'\n') {
         Some(end) => &bytes[..=end],
         None => &bytes[..0],
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(complete);
+    let mut reader = reader(complete);
+    check_header(sweep, &mut reader, name)?;
+    let mut rows = Vec::new();
+    for rec in reader.records() {
+        let rec = rec.map_err(|e| format!("{name}: {e}"))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        rows.push(parse(sweep, &rec).map_err(|b| {
+            format!(
+                "{name}: line {line}, column `{}` = {}: {}",
+                b.column, b.value, b.rule
+            )
+        })?);
+    }
+    Ok(rows)
+}
+
+/// One line of points.csv (no header) as a row, if it parses.
+pub fn decode_line(sweep: &Sweep, line: &[u8]) -> Option<Row> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(line);
+    let rec = r.records().next()?.ok()?;
+    parse(sweep, &rec).ok()
+}
+
+/// A CSV reader of a journal's complete lines.
+pub fn reader<R: std::io::Read>(r: R) -> csv::Reader<R> {
+    csv::ReaderBuilder::new().has_headers(true).from_reader(r)
+}
+
+/// Checks the header a journal starts with (none: an empty journal).
+pub fn check_header<R: std::io::Read>(
+    sweep: &Sweep,
+    reader: &mut csv::Reader<R>,
+    name: &str,
+) -> Result<(), String> {
     let expected = header(sweep);
     let found: Vec<String> = reader
         .headers()
@@ -224,111 +277,116 @@ pub fn decode(sweep: &Sweep, bytes: &[u8], name: &str) -> Result<Vec<Row>, Strin
         .iter()
         .map(String::from)
         .collect();
-    if !complete.is_empty() && found != expected {
+    if !found.is_empty() && found != expected {
         return Err(format!(
             "{name}: its columns are [{}], this sweep writes [{}]",
             found.join(","),
             expected.join(",")
         ));
     }
-    let groups = group_columns(sweep);
-    let n_axes = sweep.axes.len();
-    let mut rows = Vec::new();
-    for (line, rec) in reader.records().enumerate() {
-        let at = |what: &str| format!("{name}: row {}: {what}", line + 2);
-        let rec = rec.map_err(|e| at(&e.to_string()))?;
-        if rec.len() != expected.len() {
-            return Err(at(&format!(
-                "{} fields, expected {}",
-                rec.len(),
-                expected.len()
-            )));
-        }
-        let f = |i: usize| -> Result<f64, String> {
-            rec[i]
-                .parse::<f64>()
-                .map_err(|_| at(&format!("`{}` is not a number", &rec[i])))
-        };
-        let point: usize = rec[0]
-            .parse()
-            .map_err(|_| at(&format!("point `{}` is not a whole number", &rec[0])))?;
-        if point == 0 || point > sweep.len() {
-            return Err(at(&format!(
-                "point {point} is outside this sweep's 1..={}",
-                sweep.len()
-            )));
-        }
-        let coords = (1..=n_axes).map(f).collect::<Result<Vec<_>, _>>()?;
-        let mut g = [f64::NAN; 7];
-        let mut col = 1 + n_axes;
-        for (i, _) in &groups {
-            g[*i] = f(col)?;
-            col += 1;
-        }
-        // A group named like an axis is that axis's value.
-        for (i, name) in GROUP_COLUMNS.iter().enumerate() {
-            if let Some(k) = sweep.axes.iter().position(|a| a.name == *name) {
-                g[i] = coords[k];
-            }
-        }
-        let solver: SolverId = rec[col]
-            .parse()
-            .map_err(|_| at(&format!("unknown solver `{}`", &rec[col])))?;
-        let status: Status = rec[col + 1].parse().map_err(|e: String| at(&e))?;
-        col += 2;
-        let errors = if rec[col].is_empty() {
-            None
-        } else {
-            let v = (col..col + METRIC_COLUMNS.len())
-                .map(f)
-                .collect::<Result<Vec<_>, _>>()?;
-            Some(RowErrors {
-                max_abs: [v[0], v[1], v[2], v[3]],
-                relative: [v[4], v[5]],
-                rms: [v[6], v[7]],
-            })
-        };
-        col += METRIC_COLUMNS.len();
-        let steps = if rec[col].is_empty() {
-            None
-        } else {
-            Some(
-                rec[col]
-                    .parse()
-                    .map_err(|_| at(&format!("steps `{}` is not a whole number", &rec[col])))?,
-            )
-        };
-        rows.push(Row {
-            point,
-            coords,
-            groups: g,
-            solver,
-            status,
-            errors,
-            steps,
-            message: rec[col + 1].to_string(),
-        });
-    }
-    Ok(rows)
+    Ok(())
 }
 
-/// Timings read back (a cut-short last line dropped).
-pub fn decode_timing(bytes: &[u8]) -> Vec<Timing> {
-    let text = String::from_utf8_lossy(bytes);
-    let complete = match text.rfind('\n') {
-        Some(end) => &text[..=end],
-        None => "",
+/// One record of points.csv as a row; what does not parse is named by its column. The point
+/// is bounded to the sweep's; everything else about the row is [`super::check`]'s.
+pub fn parse(sweep: &Sweep, rec: &csv::StringRecord) -> Result<Row, Bad> {
+    let names = header(sweep);
+    let bad = |i: usize, rule: &str| Bad {
+        column: names[i].clone(),
+        value: clip(&rec[i]),
+        rule: rule.to_string(),
     };
-    complete
-        .lines()
-        .skip(1)
-        .filter_map(|line| {
-            let mut it = line.split(',');
-            Some(Timing {
-                point: it.next()?.parse().ok()?,
-                solver: it.next()?.parse().ok()?,
-                wall_s: it.next()?.parse().ok()?,
-            })
+    if rec.len() != names.len() {
+        return Err(Bad {
+            column: "(all)".into(),
+            value: format!("{} fields", rec.len()),
+            rule: format!("a row has {}", names.len()),
+        });
+    }
+    let f = |i: usize| -> Result<f64, Bad> {
+        rec[i].parse::<f64>().map_err(|_| bad(i, "not a number"))
+    };
+    let point: usize = rec[0].parse().map_err(|_| bad(0, "not a whole number"))?;
+    if point == 0 || point > sweep.len() {
+        return Err(bad(
+            0,
+            &format!("outside this sweep's points 1..={}", sweep.len()),
+        ));
+    }
+    let n_axes = sweep.axes.len();
+    let coords = (1..=n_axes).map(f).collect::<Result<Vec<_>, _>>()?;
+    let mut g = [f64::NAN; 7];
+    let mut col = 1 + n_axes;
+    for (i, _) in written_groups(sweep) {
+        g[i] = f(col)?;
+        col += 1;
+    }
+    // A group named like an axis is that axis's value.
+    for (i, name) in GROUP_COLUMNS.iter().enumerate() {
+        if let Some(k) = sweep.axes.iter().position(|a| a.name == *name) {
+            g[i] = coords[k];
+        }
+    }
+    let solver: SolverId = rec[col].parse().map_err(|_| bad(col, "not a solver"))?;
+    let status: Status = rec[col + 1].parse().map_err(|e: String| bad(col + 1, &e))?;
+    col += 2;
+    let errors = if (col..col + METRIC_COLUMNS.len()).all(|i| rec[i].is_empty()) {
+        None
+    } else {
+        let v = (col..col + METRIC_COLUMNS.len())
+            .map(f)
+            .collect::<Result<Vec<_>, _>>()?;
+        Some(RowErrors {
+            max_abs: [v[0], v[1], v[2], v[3]],
+            relative: [v[4], v[5]],
+            rms: [v[6], v[7]],
         })
-        .collect()
+    };
+    col += METRIC_COLUMNS.len();
+    let steps = if rec[col].is_empty() {
+        None
+    } else {
+        Some(
+            rec[col]
+                .parse()
+                .map_err(|_| bad(col, "not a whole number"))?,
+        )
+    };
+    Ok(Row {
+        point,
+        coords,
+        groups: g,
+        solver,
+        status,
+        errors,
+        steps,
+        message: rec[col + 1].to_string(),
+    })
+}
+
+/// A value quoted in a message: at most 40 characters, escaped, so that a hostile file cannot
+/// flood a terminal.
+pub fn clip(v: &str) -> String {
+    let mut s: String = v
+        .chars()
+        .take(40)
+        .collect::<String>()
+        .escape_debug()
+        .to_string();
+    if v.chars().count() > 40 {
+        s.push_str("...");
+    }
+    format!("`{s}`")
+}
+
+/// One line of timing.csv read back (`None` for the header or a line that does not parse:
+/// timings are not reproducible, so nothing is checked against them).
+pub fn decode_timing_line(line: &[u8]) -> Option<Timing> {
+    let line = std::str::from_utf8(line).ok()?.trim_end_matches('\n');
+    let mut it = line.split(',');
+    Some(Timing {
+        point: it.next()?.parse().ok()?,
+        solver: it.next()?.parse().ok()?,
+        wall_s: it.next()?.parse().ok()?,
+    })
 }

@@ -2,7 +2,8 @@
 //! counts by status, per solver the fitted log-log slope of its error along the first axis
 //! (one fit per combination of the other axes), the stretches of the first axis where the
 //! error stays within 1% and 10%, and whether each point lies in the paper's eq. (25) domain
-//! as `docs/sweeps.md` reads it.
+//! as `docs/sweeps.md` reads it. The summary and the report read [`Entry`]s, the few bytes
+//! of a row they use, so that finishing a large sweep holds no rows.
 
 use std::collections::BTreeMap;
 
@@ -40,6 +41,42 @@ pub fn value(row: &Row, metric: Metric) -> Option<f64> {
         (Status::Ok, Some(e)) => Some(e.angle(metric)),
         _ => None,
     }
+}
+
+/// One row as the summary and the report use it: 24 bytes, where a [`Row`] holds about 200
+/// and its coordinates and message besides. Its coordinates follow from its point
+/// ([`coord`]); the refused and failed rows a report lists are read again from points.csv.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Entry {
+    /// [`value`] of the row in the sweep's metric.
+    pub value: Option<f64>,
+    pub point: u32,
+    pub solver: SolverId,
+    pub status: Status,
+    /// Whether the point lies in the eq. (25) domain ([`in_domain`] of its groups).
+    pub in_domain: bool,
+}
+
+impl Entry {
+    pub fn of(row: &Row, metric: Metric) -> Entry {
+        Entry {
+            value: value(row, metric),
+            point: u32::try_from(row.point).expect("a sweep has at most 10^6 points"),
+            solver: row.solver,
+            status: row.status,
+            in_domain: in_domain(&row.groups),
+        }
+    }
+
+    /// The 1-based point.
+    pub fn point(&self) -> usize {
+        self.point as usize
+    }
+}
+
+/// The value of axis `axis` at 1-based `point`.
+pub fn coord(sweep: &Sweep, point: usize, axis: usize) -> f64 {
+    sweep.axes[axis].coords[sweep.indices(point)[axis]]
 }
 
 /// The other axes' values that fix one line along the first axis.
@@ -92,7 +129,7 @@ pub struct Summary {
 }
 
 /// The summary of a finished sweep; `rows` sorted by point and solver, every point complete.
-pub fn summarize(sweep: &Sweep, rows: &[Row]) -> Summary {
+pub fn summarize(sweep: &Sweep, rows: &[Entry]) -> Summary {
     let mut counts = BTreeMap::new();
     for s in Status::ALL {
         counts.insert(s, 0);
@@ -102,7 +139,7 @@ pub fn summarize(sweep: &Sweep, rows: &[Row]) -> Summary {
     }
     let in_domain_count = rows
         .iter()
-        .filter(|r| r.solver == SolverId::Reference && in_domain(&r.groups))
+        .filter(|r| r.solver == SolverId::Reference && r.in_domain)
         .count();
     let solvers = sweep
         .solvers
@@ -119,16 +156,16 @@ pub fn summarize(sweep: &Sweep, rows: &[Row]) -> Summary {
 
 /// The rows of `solver` grouped into lines along the first axis: per combination of the other
 /// axes (in point order), the rows ordered by the first axis.
-pub fn lines<'r>(sweep: &Sweep, rows: &'r [Row], solver: SolverId) -> Vec<(At, Vec<&'r Row>)> {
-    let mut lines: BTreeMap<Vec<usize>, Vec<&Row>> = BTreeMap::new();
+pub fn lines<'r>(sweep: &Sweep, rows: &'r [Entry], solver: SolverId) -> Vec<(At, Vec<&'r Entry>)> {
+    let mut lines: BTreeMap<Vec<usize>, Vec<&Entry>> = BTreeMap::new();
     for r in rows.iter().filter(|r| r.solver == solver) {
-        let idx = sweep.indices(r.point);
+        let idx = sweep.indices(r.point());
         lines.entry(idx[1..].to_vec()).or_default().push(r);
     }
     lines
         .into_iter()
         .map(|(rest, mut line)| {
-            line.sort_by_key(|r| sweep.indices(r.point)[0]);
+            line.sort_by_key(|r| sweep.indices(r.point())[0]);
             let at = sweep.axes[1..]
                 .iter()
                 .zip(&rest)
@@ -139,15 +176,15 @@ pub fn lines<'r>(sweep: &Sweep, rows: &'r [Row], solver: SolverId) -> Vec<(At, V
         .collect()
 }
 
-fn solver_summary(sweep: &Sweep, rows: &[Row], id: SolverId) -> SolverSummary {
-    let mine: Vec<&Row> = rows.iter().filter(|r| r.solver == id).collect();
+fn solver_summary(sweep: &Sweep, rows: &[Entry], id: SolverId) -> SolverSummary {
+    let mine: Vec<&Entry> = rows.iter().filter(|r| r.solver == id).collect();
     let mut counts = BTreeMap::new();
     for s in Status::ALL {
         counts.insert(s, mine.iter().filter(|r| r.status == s).count());
     }
     let values: Vec<f64> = mine
         .iter()
-        .filter_map(|r| value(r, sweep.metric))
+        .filter_map(|r| r.value)
         .filter(|v| v.is_finite())
         .collect();
     let min = values.iter().copied().reduce(f64::min);
@@ -157,7 +194,7 @@ fn solver_summary(sweep: &Sweep, rows: &[Row], id: SolverId) -> SolverSummary {
     for (at, line) in lines(sweep, rows, id) {
         let pts: Vec<(f64, f64)> = line
             .iter()
-            .filter_map(|r| value(r, sweep.metric).map(|v| (r.coords[0], v)))
+            .filter_map(|r| r.value.map(|v| (coord(sweep, r.point(), 0), v)))
             .filter(|&(x, v)| x > 0.0 && v > 0.0 && v.is_finite())
             .collect();
         slopes.push(Slope {
@@ -172,8 +209,8 @@ fn solver_summary(sweep: &Sweep, rows: &[Row], id: SolverId) -> SolverSummary {
             let mut open = false;
             let mut within = 0;
             for r in &line {
-                let ok = value(r, sweep.metric).is_some_and(|v| v <= threshold);
-                let x = r.coords[0];
+                let ok = r.value.is_some_and(|v| v <= threshold);
+                let x = coord(sweep, r.point(), 0);
                 if ok {
                     within += 1;
                     match (open, ranges.last_mut()) {

@@ -13,11 +13,20 @@ use serde_json::{Value, json};
 use crate::render::table::{Cell, Table};
 use crate::render::{html_head, sig, xml};
 use crate::spec::Metric;
-use crate::sweep::summary::{DOMAIN_LARGE, DOMAIN_SMALL, Region, Summary, THRESHOLDS};
+use crate::sweep::summary::{DOMAIN_LARGE, DOMAIN_SMALL, Entry, Region, Summary, THRESHOLDS};
 use crate::sweep::{Row, Status, Sweep, Target};
 
-/// At most this many refused or failed rows are listed in a report (all are in points.csv).
-const MAX_LISTED: usize = 30;
+/// At most this many refused or failed rows are listed in a report (all are in points.csv);
+/// the caller reads them again from points.csv.
+pub const MAX_LISTED: usize = 30;
+
+/// A report's input: every row's [`Entry`], sorted by point and solver, and the first
+/// [`MAX_LISTED`] refused or failed rows in full.
+#[derive(Clone, Copy, Debug)]
+pub struct Rows<'r> {
+    pub entries: &'r [Entry],
+    pub listed: &'r [Row],
+}
 
 /// summary.json: the sweep, its axes, counts by status and what the summary states.
 pub fn summary_value(sweep: &Sweep, summary: &Summary) -> Value {
@@ -42,11 +51,11 @@ fn domain_rule() -> String {
 }
 
 /// The figures' file names and contents.
-fn figure_files(sweep: &Sweep, rows: &[Row], summary: &Summary) -> Vec<(String, String)> {
+fn figure_files(sweep: &Sweep, rows: &[Entry], summary: &Summary) -> Vec<(String, String)> {
     if sweep.axes.len() == 1 {
         return vec![("errors.svg".into(), figures::curves(sweep, rows, summary))];
     }
-    let range = figures::colour_range(sweep, rows);
+    let range = figures::colour_range(rows);
     sweep
         .solvers
         .iter()
@@ -60,8 +69,8 @@ fn figure_files(sweep: &Sweep, rows: &[Row], summary: &Summary) -> Vec<(String, 
 }
 
 /// Every file of the sweep's report.
-pub fn files(sweep: &Sweep, rows: &[Row], summary: &Summary) -> Vec<(String, Vec<u8>)> {
-    let figs = figure_files(sweep, rows, summary);
+pub fn files(sweep: &Sweep, rows: Rows, summary: &Summary) -> Vec<(String, Vec<u8>)> {
+    let figs = figure_files(sweep, rows.entries, summary);
     let mut out = vec![(
         "summary.json".to_string(),
         format!(
@@ -259,10 +268,14 @@ fn regions_table(sweep: &Sweep, summary: &Summary) -> Table {
 }
 
 /// The refused and failed rows, the first [`MAX_LISTED`] of them; and how many there are.
-fn not_ok_table(sweep: &Sweep, rows: &[Row]) -> (Table, usize) {
+fn not_ok_table(sweep: &Sweep, rows: Rows) -> (Table, usize) {
     let mut t = Table::new(&["point", "coordinates", "solver", "status", "message"]);
-    let bad: Vec<&Row> = rows.iter().filter(|r| r.status != Status::Ok).collect();
-    for r in bad.iter().take(MAX_LISTED) {
+    let count = rows
+        .entries
+        .iter()
+        .filter(|r| r.status != Status::Ok)
+        .count();
+    for r in rows.listed.iter().take(MAX_LISTED) {
         let coords: Vec<String> = sweep
             .axes
             .iter()
@@ -277,7 +290,7 @@ fn not_ok_table(sweep: &Sweep, rows: &[Row]) -> (Table, usize) {
             Cell::from(r.message.clone()),
         ]);
     }
-    (t, bad.len())
+    (t, count)
 }
 
 fn intro(sweep: &Sweep, summary: &Summary) -> Vec<String> {
@@ -314,7 +327,7 @@ fn intro(sweep: &Sweep, summary: &Summary) -> Vec<String> {
     v
 }
 
-fn markdown(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, String)]) -> String {
+fn markdown(sweep: &Sweep, rows: Rows, summary: &Summary, figs: &[(String, String)]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# solidpend sweep: {}\n", sweep.name);
     if let Some(d) = &sweep.description {
@@ -368,7 +381,7 @@ fn markdown(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, Str
     s
 }
 
-fn html(sweep: &Sweep, rows: &[Row], summary: &Summary, figs: &[(String, String)]) -> String {
+fn html(sweep: &Sweep, rows: Rows, summary: &Summary, figs: &[(String, String)]) -> String {
     let mut s = String::new();
     s.push_str(&html_head(&format!("solidpend sweep: {}", sweep.name), ""));
     let _ = writeln!(s, "<h1>solidpend sweep: {}</h1>", xml(&sweep.name));

@@ -7,14 +7,14 @@ use super::{
     Cells, MARGIN_T, colour_range, metric_label, scale, svg_start, text, threshold_label, ticks,
 };
 use crate::render::style;
-use crate::sweep::summary::{self, Summary, THRESHOLDS};
-use crate::sweep::{Row, Status, Sweep};
+use crate::sweep::summary::{Entry, Summary, THRESHOLDS, coord};
+use crate::sweep::{Status, Sweep};
 
 /// One axis: every solver's error against the axis.
-pub fn curves(sweep: &Sweep, rows: &[Row], summary: &Summary) -> String {
+pub fn curves(sweep: &Sweep, rows: &[Entry], summary: &Summary) -> String {
     let axis = &sweep.axes[0];
     let cells = Cells::of(axis);
-    let (lo, hi) = colour_range(sweep, rows);
+    let (lo, hi) = colour_range(rows);
     // Room on the left for the strip's solver names.
     let left = 150.0;
     let width = left + 620.0 + 300.0;
@@ -83,18 +83,22 @@ pub fn curves(sweep: &Sweep, rows: &[Row], summary: &Summary) -> String {
     for (k, &id) in sweep.solvers.iter().enumerate() {
         let st = style::of(id);
         let colour = st.hex();
-        let mine: Vec<&Row> = {
-            let mut v: Vec<&Row> = rows.iter().filter(|r| r.solver == id).collect();
-            v.sort_by(|a, b| a.coords[0].total_cmp(&b.coords[0]));
+        let mine: Vec<(f64, &Entry)> = {
+            let mut v: Vec<(f64, &Entry)> = rows
+                .iter()
+                .filter(|r| r.solver == id)
+                .map(|r| (coord(sweep, r.point(), 0), r))
+                .collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
             v
         };
         let mut d = String::new();
         let mut pen = false;
         let mut marks = String::new();
         let strip_y = y0 + plot_h + 16.0 + 22.0 * k as f64;
-        for r in &mine {
-            let x = px(r.coords[0]);
-            match summary::value(r, sweep.metric).filter(|v| *v > 0.0 && v.is_finite()) {
+        for &(x, r) in &mine {
+            let x = px(x);
+            match r.value.filter(|v| *v > 0.0 && v.is_finite()) {
                 Some(v) => {
                     let y = py(v.log10().max(lo));
                     let _ = write!(d, "{}{x:.2} {y:.2}", if pen { "L" } else { "M" });

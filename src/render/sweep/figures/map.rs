@@ -10,11 +10,11 @@ use super::{
 };
 use crate::render::xml;
 use crate::spec::{Metric, SolverId};
-use crate::sweep::summary::{self, THRESHOLDS};
-use crate::sweep::{Row, Status, Sweep};
+use crate::sweep::summary::{Entry, THRESHOLDS};
+use crate::sweep::{Status, Sweep};
 
 /// The heatmaps of `solver`, one panel per value of the third axis (if any).
-pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> String {
+pub fn map(sweep: &Sweep, rows: &[Entry], solver: SolverId, range: (f64, f64)) -> String {
     let (ax, ay) = (&sweep.axes[0], &sweep.axes[1]);
     let (cx, cy) = (Cells::of(ax), Cells::of(ay));
     let panels: Vec<Option<usize>> = match sweep.axes.get(2) {
@@ -43,10 +43,10 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
         ),
     );
     // Cell lookup: (x index, y index, panel index) -> row of this solver.
-    let by_point = |id: SolverId| -> std::collections::HashMap<usize, &Row> {
+    let by_point = |id: SolverId| -> std::collections::HashMap<usize, &Entry> {
         rows.iter()
             .filter(|r| r.solver == id)
-            .map(|r| (r.point, r))
+            .map(|r| (r.point(), r))
             .collect()
     };
     let (mine, reference) = (by_point(solver), by_point(SolverId::Reference));
@@ -69,8 +69,8 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
             sweep: &Sweep,
             idx: [usize; 2],
             third: Option<usize>,
-            list: &std::collections::HashMap<usize, &'r Row>,
-        ) -> Option<&'r Row> {
+            list: &std::collections::HashMap<usize, &'r Entry>,
+        ) -> Option<&'r Entry> {
             let mut idx = idx.to_vec();
             idx.extend(third);
             list.get(&sweep.point_of(&idx)).copied()
@@ -87,7 +87,7 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
                 let (ya, yb) = (py(cy.edges[j + 1]), py(cy.edges[j]));
                 let cell = [cx.order[i], cy.order[j]];
                 let fill = match at(sweep, cell, *third, &mine) {
-                    Some(r) => match (r.status, summary::value(r, sweep.metric)) {
+                    Some(r) => match (r.status, r.value) {
                         (Status::Ok, Some(v)) if v > 0.0 && v.is_finite() => {
                             let l = v.log10();
                             grid[i][j] = Some(l);
@@ -103,7 +103,7 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
                     None => "url(#failed)".into(),
                 };
                 if let Some(r) = at(sweep, cell, *third, &reference) {
-                    domain[i][j] = summary::in_domain(&r.groups);
+                    domain[i][j] = r.in_domain;
                 }
                 let _ = writeln!(
                     s,
@@ -220,7 +220,7 @@ pub fn map(sweep: &Sweep, rows: &[Row], solver: SolverId, range: (f64, f64)) -> 
     colour_bar(&mut s, bar_x, MARGIN_T + 18.0, PANEL_H, range, sweep.metric);
     let any_in_domain = rows
         .iter()
-        .any(|r| r.solver == SolverId::Reference && summary::in_domain(&r.groups));
+        .any(|r| r.solver == SolverId::Reference && r.in_domain);
     legend(
         &mut s,
         MARGIN_L,

@@ -20,8 +20,8 @@ use std::fmt::Write as _;
 
 use crate::render::xml;
 use crate::spec::{Metric, SolverId};
-use crate::sweep::summary;
-use crate::sweep::{Axis, Row, Sweep};
+use crate::sweep::Axis;
+use crate::sweep::summary::Entry;
 
 pub use curves::curves;
 pub use map::map;
@@ -179,16 +179,16 @@ fn ticks(axis: &Axis, cells: &Cells) -> Vec<(f64, String)> {
 
 /// The shared colour range, in log10 of the metric: whole decades covering every ok value of
 /// every solver, at most 14 decades below the largest (below that is round-off).
-pub fn colour_range(sweep: &Sweep, rows: &[Row]) -> (f64, f64) {
-    let logs: Vec<f64> = rows
+pub fn colour_range(rows: &[Entry]) -> (f64, f64) {
+    let logs = rows
         .iter()
         .filter(|r| r.solver != SolverId::Reference)
-        .filter_map(|r| summary::value(r, sweep.metric))
+        .filter_map(|r| r.value)
         .filter(|v| *v > 0.0 && v.is_finite())
-        .map(f64::log10)
-        .collect();
-    let hi = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let lo = logs.iter().copied().fold(f64::INFINITY, f64::min);
+        .map(f64::log10);
+    let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), l| {
+        (lo.min(l), hi.max(l))
+    });
     if !hi.is_finite() {
         return (-3.0, 0.0);
     }
