@@ -22,4 +22,5 @@ mod report;
 mod series;
 mod streaming;
 mod sweep;
+mod sweep_data;
 mod validation;

@@ -377,7 +377,7 @@ fn merge_names_a_missing_shard_and_a_shard_short_of_points() {
         .assert()
         .code(2);
     let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
-    assert!(err.contains("missing shard(s) 2-of-3.csv"), "{err}");
+    assert!(err.contains("1 of 3 shards missing: 2-of-3.csv"), "{err}");
     run_sweep(&file, &out, &["--shard", "2/3"]).success();
     // Drop the last point of shard 3 (points 3, 6, 9: point 9's four rows).
     let shard = folder.join("shards/3-of-3.csv");
@@ -395,7 +395,7 @@ fn merge_names_a_missing_shard_and_a_shard_short_of_points() {
         .code(2);
     let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
     assert!(
-        err.contains("shard 3 of 3 lacks 1 of its points (first: [9])"),
+        err.contains("shard 3 of 3 lacks 1 of its 3 points (first: [9])"),
         "{err}"
     );
     assert!(!folder.join("points.csv").exists());
