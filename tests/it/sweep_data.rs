@@ -171,12 +171,9 @@ fn edited_shard_rows_and_a_foreign_shard_are_refused_on_merge() {
     let foreign = tiny(&elsewhere, "twin", &other);
     let out2 = dir.path().join("out2");
     sweep(&foreign, &out2, &["--shard", "2/2"]).success();
-    for f in ["2-of-2.csv", "2-of-2.timing.csv", "2-of-2.id"] {
-        std::fs::copy(
-            out2.join("twin/shards").join(f),
-            folder.join("shards").join(f),
-        )
-        .unwrap();
+    for f in std::fs::read_dir(out2.join("twin/shards")).unwrap() {
+        let f = f.unwrap();
+        std::fs::copy(f.path(), folder.join("shards").join(f.file_name())).unwrap();
     }
     let a = merge(&folder).code(2);
     let err = stderr(&a);
@@ -227,8 +224,8 @@ fn a_shard_file_named_with_a_huge_n_gives_a_short_error() {
     sweep(&file, &out, &["--shard", "1/3"]).success();
     let shards = out.join("huge/shards");
     let journal = std::fs::read(shards.join("1-of-3.csv")).unwrap();
-    for f in ["1-of-3.csv", "1-of-3.timing.csv", "1-of-3.id"] {
-        std::fs::remove_file(shards.join(f)).unwrap();
+    for f in std::fs::read_dir(&shards).unwrap() {
+        std::fs::remove_file(f.unwrap().path()).unwrap();
     }
     for n in ["1000000", "18446744073709551615"] {
         let name = format!("1-of-{n}.csv");
