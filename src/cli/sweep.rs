@@ -321,6 +321,21 @@ pub(super) fn sweep_command(
     let kept_points = kept.len() / plan.sweep.row_solvers().len();
     let mut timings = Vec::new();
     kept_timings(&timing_path, &done, &mut timings)?;
+    let todo: Vec<usize> = (1..=plan.sweep.len())
+        .filter(|&i| shard.contains(i) && !done[i])
+        .collect();
+    let shard_points = shard.count(plan.sweep.len());
+    if todo.is_empty() && resumed {
+        // Nothing to run: the journal is left as it is, and the rows just read and checked
+        // are finished without reading them again.
+        return match shard {
+            Shard::All => write_results(&plan, &folder, kept, &[points_path], timings, format),
+            Shard::Of { k, n } => {
+                shard_status(k, n, shard_points, 0, kept_points, &points_path, format);
+                Ok(())
+            }
+        };
+    }
     // Everything is checked; from here on, files are written.
     if !resumed {
         let record = serde_json::to_vec_pretty(&plan.record).expect("serializable");
@@ -349,10 +364,6 @@ pub(super) fn sweep_command(
     let timing_journal = Journal::start(&timing_path, &timing_head)?;
     drop(timing_head);
 
-    let todo: Vec<usize> = (1..=plan.sweep.len())
-        .filter(|&i| shard.contains(i) && !done[i])
-        .collect();
-    let shard_points = shard.count(plan.sweep.len());
     let progress = Progress::points(todo.len() as u64);
     let stop = AtomicBool::new(false);
     let failure: Mutex<Option<OutputError>> = Mutex::new(None);
@@ -379,30 +390,49 @@ pub(super) fn sweep_command(
     match shard {
         Shard::All => finish(&plan, &folder, format),
         Shard::Of { k, n } => {
-            match format {
-                Format::Text => println!(
-                    "shard {k} of {n}: {shard_points} points ({} run now, {kept_points} kept from \
-                     before) in {}",
-                    todo.len(),
-                    points_path.display()
-                ),
-                Format::Json => println!(
-                    "{}",
-                    serde_json::to_string_pretty(&serde_json::json!({
-                        "shard": {
-                            "k": k,
-                            "n": n,
-                            "points": shard_points,
-                            "run_now": todo.len(),
-                            "kept": kept_points,
-                            "journal": points_path.display().to_string(),
-                        }
-                    }))
-                    .expect("serializable")
-                ),
-            }
+            shard_status(
+                k,
+                n,
+                shard_points,
+                todo.len(),
+                kept_points,
+                &points_path,
+                format,
+            );
             Ok(())
         }
+    }
+}
+
+/// What a shard's run prints: a line, or its JSON.
+fn shard_status(
+    k: usize,
+    n: usize,
+    points: usize,
+    run_now: usize,
+    kept: usize,
+    journal: &Path,
+    format: Format,
+) {
+    match format {
+        Format::Text => println!(
+            "shard {k} of {n}: {points} points ({run_now} run now, {kept} kept from before) in {}",
+            journal.display()
+        ),
+        Format::Json => println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "shard": {
+                    "k": k,
+                    "n": n,
+                    "points": points,
+                    "run_now": run_now,
+                    "kept": kept,
+                    "journal": journal.display().to_string(),
+                }
+            }))
+            .expect("serializable")
+        ),
     }
 }
 

@@ -290,17 +290,18 @@ pub fn check_header<R: std::io::Read>(
 /// One record of points.csv as a row; what does not parse is named by its column. The point
 /// is bounded to the sweep's; everything else about the row is [`super::check`]'s.
 pub fn parse(sweep: &Sweep, rec: &csv::StringRecord) -> Result<Row, Bad> {
-    let names = header(sweep);
+    // The column names are built only for a message: a finish parses millions of rows.
     let bad = |i: usize, rule: &str| Bad {
-        column: names[i].clone(),
+        column: header(sweep)[i].clone(),
         value: clip(&rec[i]),
         rule: rule.to_string(),
     };
-    if rec.len() != names.len() {
+    let fields = 1 + sweep.axes.len() + written_groups(sweep).count() + 4 + METRIC_COLUMNS.len();
+    if rec.len() != fields {
         return Err(Bad {
             column: "(all)".into(),
             value: format!("{} fields", rec.len()),
-            rule: format!("a row has {}", names.len()),
+            rule: format!("a row has {fields}"),
         });
     }
     let f = |i: usize| -> Result<f64, Bad> {
