@@ -258,8 +258,13 @@ fn covered(plan: &Plan, keys: &[Key]) -> Vec<bool> {
     done
 }
 
-/// The timings of a journal's `done` points, streamed (a cut-short last line dropped).
-fn kept_timings(path: &Path, done: &[bool], out: &mut Vec<Timing>) -> Result<(), CliError> {
+/// The timings of a journal's points that `keep` accepts, streamed (a cut-short last line
+/// dropped).
+fn kept_timings(
+    path: &Path,
+    keep: &dyn Fn(usize) -> bool,
+    out: &mut Vec<Timing>,
+) -> Result<(), CliError> {
     use std::io::BufRead as _;
     let Some(file) = output::open_if_exists(path)? else {
         return Ok(());
@@ -280,7 +285,7 @@ fn kept_timings(path: &Path, done: &[bool], out: &mut Vec<Timing>) -> Result<(),
             continue;
         }
         if let Some(t) = rows::decode_timing_line(&line)
-            && done.get(t.point).copied().unwrap_or(false)
+            && keep(t.point)
         {
             out.push(t);
         }
@@ -320,7 +325,11 @@ pub(super) fn sweep_command(
     let done = covered(&plan, &kept);
     let kept_points = kept.len() / plan.sweep.row_solvers().len();
     let mut timings = Vec::new();
-    kept_timings(&timing_path, &done, &mut timings)?;
+    kept_timings(
+        &timing_path,
+        &|p| done.get(p).copied().unwrap_or(false),
+        &mut timings,
+    )?;
     let todo: Vec<usize> = (1..=plan.sweep.len())
         .filter(|&i| shard.contains(i) && !done[i])
         .collect();
@@ -443,7 +452,11 @@ fn finish(plan: &Plan, folder: &Path, format: Format) -> Result<(), CliError> {
     let keys = kept_keys(plan, &points_path, Shard::All, 0)?;
     let done = covered(plan, &keys);
     let mut timings = Vec::new();
-    kept_timings(&timing_path, &done, &mut timings)?;
+    kept_timings(
+        &timing_path,
+        &|p| done.get(p).copied().unwrap_or(false),
+        &mut timings,
+    )?;
     write_results(plan, folder, keys, &[points_path], timings, format)
 }
 
@@ -655,16 +668,20 @@ pub(super) fn merge_command(
     for k in 1..=n {
         let s = Shard::Of { k, n };
         check_identity(&plan, &folder, k, n)?;
-        let (p, t) = journal_paths(&folder, s);
+        let p = journal_paths(&folder, s).0;
         let index = u32::try_from(k - 1).expect("at most 10^6 shards");
         let shard_keys = kept_keys(&plan, &p, s, index)?;
-        let have = covered(&plan, &shard_keys);
         let expected = s.count(plan.sweep.len());
         let complete = shard_keys.len() / plan.sweep.row_solvers().len();
         if complete < expected {
+            // Only now are the shard's points listed (the keys are sorted by point).
             let lacking: Vec<usize> = (k..=plan.sweep.len())
                 .step_by(n)
-                .filter(|&p| !have[p])
+                .filter(|&p| {
+                    shard_keys
+                        .binary_search_by_key(&p, |key| key.entry.point())
+                        .is_err()
+                })
                 .take(10)
                 .collect();
             return Err(argument(format!(
@@ -674,10 +691,16 @@ pub(super) fn merge_command(
                 expected - complete,
             )));
         }
-        kept_timings(&t, &have, &mut timings)?;
         keys.extend(shard_keys);
         sources.push(p);
     }
     keys.sort_unstable_by_key(|k| (k.entry.point, k.entry.solver));
+    let done = covered(&plan, &keys);
+    for k in 1..=n {
+        let s = Shard::Of { k, n };
+        let keep = |p: usize| s.contains(p) && done.get(p).copied().unwrap_or(false);
+        kept_timings(&journal_paths(&folder, s).1, &keep, &mut timings)?;
+    }
+    drop(done);
     write_results(&plan, &folder, keys, &sources, timings, format)
 }
