@@ -235,7 +235,9 @@ fn kept_keys(plan: &Plan, path: &Path, shard: Shard, index: u32) -> Result<Vec<K
     let Some(file) = output::open_if_exists(path)? else {
         return Ok(Vec::new());
     };
-    let mut keys = Vec::new();
+    // A finished journal holds exactly this many rows: reserved once, the keys never double.
+    let mut keys =
+        Vec::with_capacity(shard.count(plan.sweep.len()) * plan.sweep.row_solvers().len());
     journal::scan(
         plan,
         &file,
@@ -662,7 +664,7 @@ pub(super) fn merge_command(
         )));
     }
     drop(present);
-    let mut keys = Vec::new();
+    let mut keys = Vec::with_capacity(plan.sweep.len() * plan.sweep.row_solvers().len());
     let mut timings = Vec::new();
     let mut sources = Vec::with_capacity(n);
     for k in 1..=n {
