@@ -245,14 +245,29 @@ pub fn check_files(folder: &Path, files: &[&str]) -> Result<(), InputError> {
 }
 
 /// A regular file's bytes, or `None` when nothing is there. Anything else (a FIFO, a device,
-/// a folder) is refused without blocking: the file is opened with `O_NONBLOCK` and checked
-/// with `fstat` before a byte is read.
+/// a folder) is refused without blocking ([`open_regular`]).
 pub fn read_regular(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
+    let Some(mut file) = open_regular(path)? else {
+        return Ok(None);
+    };
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes)
+        .map_err(|source| InputError::Read {
+            file: path.display().to_string(),
+            source,
+        })?;
+    Ok(Some(bytes))
+}
+
+/// A regular file opened for reading, or `None` when nothing is there. Anything else (a FIFO,
+/// a device, a folder) is refused without blocking: the file is opened with `O_NONBLOCK` and
+/// checked with `fstat` before a byte is read.
+pub fn open_regular(path: &Path) -> Result<Option<fs::File>, InputError> {
     let read_error = |source| InputError::Read {
         file: path.display().to_string(),
         source,
     };
-    let mut file = match fs::OpenOptions::new()
+    let file = match fs::OpenOptions::new()
         .read(true)
         .custom_flags(libc::O_NONBLOCK | libc::O_CLOEXEC)
         .open(path)
@@ -270,9 +285,7 @@ pub fn read_regular(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
                 .into(),
         ));
     }
-    let mut bytes = Vec::new();
-    file.read_to_end(&mut bytes).map_err(read_error)?;
-    Ok(Some(bytes))
+    Ok(Some(file))
 }
 
 /// The folder `out/name` and the staging prefix used beside it.

@@ -24,7 +24,9 @@ use crate::error::{InputError, OutputError};
 pub use cleanup::on_signals;
 pub use folder::{Kind, MARKER, NAME_MAX, check_files, check_folder, check_names};
 pub use lock::{JournalLock, clean_stale};
-pub use staging::{Staging, create_file_once, ensure_folder, write_file, write_scenario};
+pub use staging::{
+    Staging, create_file_once, ensure_folder, write_file, write_file_with, write_scenario,
+};
 
 fn err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError {
@@ -55,7 +57,15 @@ impl Journal {
     /// Starts `path` afresh holding `contents` (a header and any rows kept from before),
     /// written atomically, then opened for appending.
     pub fn start(path: &Path, contents: &[u8]) -> Result<Journal, OutputError> {
-        write_file(path, contents)?;
+        Journal::start_with(path, |w| w.write_all(contents).map_err(err(path)))
+    }
+
+    /// Starts `path` afresh as [`Journal::start`] does, its contents streamed by `fill`.
+    pub fn start_with(
+        path: &Path,
+        fill: impl FnOnce(&mut dyn std::io::Write) -> Result<(), OutputError>,
+    ) -> Result<Journal, OutputError> {
+        write_file_with(path, fill)?;
         let file = staging::open_append(path).map_err(err(path))?;
         Ok(Journal {
             file: std::sync::Mutex::new(file),
@@ -79,4 +89,10 @@ impl Journal {
 /// or a folder there is refused without blocking ([`folder::read_regular`]).
 pub fn read_if_exists(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
     folder::read_regular(path)
+}
+
+/// The regular file `path` opened for reading (to stream it), or `None` when nothing is
+/// there; refused as [`read_if_exists`] refuses.
+pub fn open_if_exists(path: &Path) -> Result<Option<fs::File>, InputError> {
+    folder::open_regular(path)
 }

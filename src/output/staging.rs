@@ -266,6 +266,15 @@ pub fn ensure_folder(
 /// `path`. An existing folder at `path` is refused. The file gets the mode the umask leaves of
 /// 0666.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_file_with(path, |w| w.write_all(bytes).map_err(err(path)))
+}
+
+/// Writes one file atomically as [`write_file`] does, its contents streamed by `fill` into a
+/// buffered writer rather than held: a large sweep's sorted journal is copied line by line.
+pub fn write_file_with<T>(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn std::io::Write) -> Result<T, OutputError>,
+) -> Result<T, OutputError> {
     let dir = folder::parent_of(path);
     fs::create_dir_all(&dir).map_err(err(&dir))?;
     if fs::symlink_metadata(path).is_ok_and(|m| m.is_dir()) {
@@ -278,7 +287,7 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let (mut staging, registered) = {
+    let (staging, registered) = {
         let _shared = FolderLock::shared(&dir);
         let staging = tempfile::Builder::new()
             .prefix(&folder::staging_prefix(&name))
@@ -289,11 +298,13 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         let registered = Registered::new(staging.path());
         (staging, registered)
     };
-    staging.write_all(bytes).map_err(err(staging.path()))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, staging);
+    let out = fill(&mut w)?;
+    let staging = w.into_inner().map_err(|e| err(path)(e.into_error()))?;
     registered
         .settle(|| staging.persist(path))
         .map_err(|e| err(path)(e.error))?;
-    Ok(())
+    Ok(out)
 }
 
 /// Creates `path` exclusively with `bytes` (written to a locked temporary, then hard-linked
