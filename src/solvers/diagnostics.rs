@@ -2,8 +2,9 @@
 //! sampled state, and the energy-work residual E(t) - E(0) - W(t); and the turning of an
 //! integrated (state + work) sequence into [`Sample`]s.
 
+use super::system::ExactTerms;
 use super::{Sample, Samples};
-use crate::model::{Params, State, diagnostics};
+use crate::model::{Params, State};
 
 /// The integrators' augmented initial state: the state with zero work done.
 pub(super) fn augmented(x0: State) -> [f64; 5] {
@@ -27,14 +28,16 @@ impl<'a> Augmented<'a> {
         }
     }
 
-    /// Pushes sample `k` at time `t`.
+    /// Pushes sample `k` at time `t`: the model's [`tension`](crate::model::diagnostics::tension)
+    /// and [`energy`](crate::model::diagnostics::energy), to the bit, from sines taken once ([`ExactTerms`]).
     pub fn push(&mut self, k: usize, t: f64, y: &[f64; 5]) {
         let p = self.params;
         let x = [y[0], y[1], y[2], y[3]];
-        let energy = diagnostics::energy(p, t, &x);
+        let terms = ExactTerms::at(p, t, &x);
+        let energy = terms.energy(p);
         let e0 = *self.e0.get_or_insert(energy);
         self.out.push(&Sample {
-            tension: Some(diagnostics::tension(p, t, &x)),
+            tension: Some(terms.tension),
             energy_residual: Some(energy - e0 - y[4]),
             ..Sample::bare(k, t, x)
         });

@@ -309,3 +309,64 @@ fn the_consistent_pair_truncates_the_exact_equations_at_e_cubed() {
     assert!(horizontal.iter().all(|&o| o > 4.0 - 0.05), "{horizontal:?}");
     assert!((vertical[1] - 3.0).abs() < 0.05, "{vertical:?}");
 }
+
+#[test]
+fn the_integrated_right_hand_side_is_the_models_bit_for_bit() {
+    // ExactSystem computes each sine once instead of calling the model's functions (a speed-up
+    // of the reference and rk4): it must change no bit of any result. Every shipped scenario's
+    // parameters, angles around the circle and beyond, rates of both signs and times up to
+    // 1e4 s (where sin(w t) takes its slow argument reduction).
+    use solidpend::solvers::system::{ExactSystem, OdeSystem, exact_rhs_composed};
+    let mut params: Vec<Params> = [
+        "moderate",
+        "paper-h200",
+        "paper-flywheel",
+        "whirling-string",
+    ]
+    .into_iter()
+    .map(|name| shipped(name).params)
+    .collect();
+    params.push(moderate());
+    let mut compared = 0;
+    for p in &params {
+        let system = ExactSystem { params: p };
+        for (t, x) in sample_states() {
+            for (scale, t_scale) in [(1.0, 1.0), (4.0, 31.0), (0.01, 1e3)] {
+                let y = [scale * x[0], scale * x[1], 3.0 * x[2], x[3], 0.25 * t];
+                let (fused, composed) = (
+                    system.rhs(t * t_scale, &y),
+                    exact_rhs_composed(p, t * t_scale, &y),
+                );
+                assert_eq!(
+                    fused.map(f64::to_bits),
+                    composed.map(f64::to_bits),
+                    "t = {}, y = {y:?}: {fused:?} vs {composed:?}",
+                    t * t_scale
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert_eq!(compared, 5 * 25 * 3);
+}
+
+#[test]
+fn the_sampled_diagnostics_are_the_models_bit_for_bit() {
+    // Each ODE sample's tension and energy come from ExactTerms (sines taken once), not from
+    // the model's functions: the same bits, on the states of the rhs test above.
+    use solidpend::solvers::system::ExactTerms;
+    let p = shipped("paper-h200").params;
+    for (t, x) in sample_states() {
+        let terms = ExactTerms::at(&p, t, &x);
+        assert_eq!(
+            terms.tension.to_bits(),
+            diagnostics::tension(&p, t, &x).to_bits(),
+            "tension at t = {t}"
+        );
+        assert_eq!(
+            terms.energy(&p).to_bits(),
+            diagnostics::energy(&p, t, &x).to_bits(),
+            "energy at t = {t}"
+        );
+    }
+}
