@@ -1,10 +1,16 @@
 //! The project's side of `benches/baseline/run.sh` (run it through the script, which builds
 //! and runs the baselines beside it): prints, as one JSON object, RK4's cost per step on the
 //! exact equations (state only, as the C loop integrates it), the right-hand sides an `rk4`
-//! run evaluates per step, the reference's wall time, evaluations and error at rtol 1e-12 and
-//! 1e-6 on paper-h200 (against itself at rtol 1e-14, whose trajectory it writes for scipy),
-//! and the engine's cost per step through solidpend and through a bare rapier scene of the
-//! same bodies.
+//! run evaluates per step, the reference's time, evaluations and error at rtol 1e-12 and 1e-6
+//! on paper-h200 (against itself at rtol 1e-14, whose trajectory it writes for scipy), and the
+//! engine's cost per step through solidpend and through a bare rapier scene of the same bodies.
+//!
+//! The reference is timed the product's way: through [`ReferenceRun::run`], the function
+//! `run` and `sweep` both call, and its time is the `wall_s` that function records (what
+//! run.json and a sweep's timing.csv report). As `sweep` runs it (its samples folded, nothing
+//! written) and as `run` runs it (each sample also written to reference.csv by the same CSV
+//! writer, 64 KiB-buffered, into a file). Each is the best of 7 runs (the product times one
+//! run; compare the best of several of its runs).
 //!
 //! `cargo run --release --example baseline -- OUT_DIR`
 
@@ -12,8 +18,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use rapier2d_f64::prelude::*;
-use solidpend::analysis;
+use solidpend::analysis::{self, ReferenceRun};
 use solidpend::model::{Params, equations};
+use solidpend::render::csv::Csv;
 use solidpend::scenario::Scenario;
 use solidpend::solvers::system::OdeSystem;
 use solidpend::solvers::{self, rk4};
@@ -38,6 +45,17 @@ fn best(n: usize, mut f: impl FnMut()) -> f64 {
             start.elapsed().as_secs_f64()
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The best `wall_s` the product records over `n` runs of the reference, and the last run.
+fn recorded(n: usize, mut f: impl FnMut() -> ReferenceRun) -> (f64, ReferenceRun) {
+    let mut last = f();
+    let mut best = last.run.cost.wall_s;
+    for _ in 1..n {
+        last = f();
+        best = best.min(last.run.cost.wall_s);
+    }
+    (best, last)
 }
 
 fn main() {
@@ -92,11 +110,20 @@ fn main() {
     }
     std::fs::write(out.join("tight.csv"), csv).unwrap();
     let mut reference = Vec::new();
+    let csv_path = out.join("reference.csv");
     for (rtol, atol) in [(1e-12, 1e-14), (1e-6, 1e-8)] {
         let spec = SolverSpec::Reference(Tolerances { rtol, atol });
-        let mut run = None;
-        let secs = best(3, || run = Some(solvers::run(&spec, &problem).unwrap()));
-        let run = run.unwrap();
+        // As `sweep` runs it: folded, no samples kept beyond the reference's states.
+        let sweep_path = || ReferenceRun::run(&spec, &problem, None).unwrap();
+        // As `run` runs it: the samples also written as reference.csv (the file is opened
+        // before and closed after the timed solve, as `run`'s output folder does).
+        let run_path = || {
+            let file = std::fs::File::create(&csv_path).unwrap();
+            let csv = Csv::new(std::io::BufWriter::with_capacity(1 << 16, file));
+            ReferenceRun::run(&spec, &problem, Some(Box::new(csv))).unwrap()
+        };
+        let (sweep_s, run) = recorded(7, sweep_path);
+        let (run_s, _) = recorded(7, run_path);
         let error = run
             .states
             .iter()
@@ -104,10 +131,12 @@ fn main() {
             .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
             .fold(0.0, f64::max);
         reference.push(serde_json::json!({
-            "rtol": rtol, "atol": atol, "wall_s": secs,
-            "rhs_evals": run.cost.rhs_evals, "max_angle_error": error,
+            "rtol": rtol, "atol": atol,
+            "sweep_wall_s": sweep_s, "run_wall_s": run_s,
+            "rhs_evals": run.run.cost.rhs_evals, "max_angle_error": error,
         }));
     }
+    std::fs::remove_file(&csv_path).ok();
 
     // 4. The engine: 10 s of moderate.toml at 1 ms, 4 substeps, the rope string.
     let moderate = Scenario::load(std::path::Path::new(concat!(

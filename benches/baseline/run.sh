@@ -4,7 +4,9 @@
 # right-hand sides per RK4 step, the engine wrapper against a bare rapier scene of the same
 # bodies (in examples/baseline.rs), and the reference against scipy's solve_ivp DOP853
 # (scipy_reference.py, installed into a virtual environment here) at rtol 1e-12 and 1e-6,
-# with each side's error against solidpend's reference at rtol 1e-14.
+# with each side's error against solidpend's reference at rtol 1e-14. The reference is timed
+# through the function `run` and `sweep` call (its wall_s is what run.json and timing.csv
+# report), both ways they call it; each side is the best of 7 runs.
 #
 #   benches/baseline/run.sh            # prints the table; needs gcc, python3 and PyPI
 set -euo pipefail
@@ -39,8 +41,16 @@ e = us["engine"]
 print(f"{'engine step, solidpend / bare rapier':58s} {e['wrapped_us_per_step'] / e['bare_us_per_step']:10.2f}  ~1 "
       f"({e['wrapped_us_per_step']:.2f} us vs {e['bare_us_per_step']:.2f} us, rope, 4 substeps)")
 for ours, theirs, target in zip(us["reference"], sp, (80, 30)):
-    ratio = theirs["wall_s"] / ours["wall_s"]
-    verdict = "met" if ratio >= target else f"missed by {target / ratio:.1f}x"
-    print(f"{'scipy DOP853 / solidpend reference time, rtol %g' % ours['rtol']:58s} {ratio:10.1f}  >= {target} ({verdict}); "
-          f"evals {theirs['rhs_evals']} vs {ours['rhs_evals']}, errors {theirs['max_angle_error']:.1e} vs {ours['max_angle_error']:.1e} rad")
+    # The reference timed as the product records it (analysis::ReferenceRun::run's wall_s):
+    # as `sweep` runs it, and as `run` runs it (also writing reference.csv).
+    for path, label in (("sweep", "as sweep runs it"), ("run", "as run runs it, CSV written")):
+        wall = ours[f"{path}_wall_s"]
+        ratio = theirs["wall_s"] / wall
+        verdict = "met" if ratio >= target else f"missed by {target / ratio:.1f}x"
+        name = f"scipy DOP853 / reference, rtol {ours['rtol']:g}, {label}"
+        print(f"{name:58s} {ratio:10.1f}  >= {target} ({verdict}); "
+              f"{wall * 1e3:.2f} ms, {wall / ours['rhs_evals'] * 1e9:.0f} ns/evaluation")
+    print(f"{'  evaluations, max angle error: scipy vs solidpend':58s} {'':10s}  "
+          f"{theirs['rhs_evals']} vs {ours['rhs_evals']}, "
+          f"{theirs['max_angle_error']:.1e} vs {ours['max_angle_error']:.1e} rad")
 PY

@@ -1,7 +1,8 @@
 """benches/baseline/scipy_reference.py: scipy's solve_ivp(method="DOP853") on the exact
 equations of paper-h200, from the same periodic-orbit state and on the same sample grid as
-solidpend's reference, at rtol 1e-12 and 1e-6; prints the best wall time, the right-hand-side
-evaluations and the max angle error against solidpend's reference at rtol 1e-14 (tight.csv).
+solidpend's reference, at rtol 1e-12 and 1e-6; prints the best wall time of 7 runs (as
+solidpend's side takes), the right-hand-side evaluations and the max angle error against
+solidpend's reference at rtol 1e-14 (tight.csv).
 
 Usage: python scipy_reference.py BASELINE.json TIGHT.csv
 """
@@ -35,7 +36,7 @@ def rhs(t, y):
 out = []
 for rtol, atol in [(1e-12, 1e-14), (1e-6, 1e-8)]:
     best, sol = float("inf"), None
-    for _ in range(3):
+    for _ in range(7):
         start = time.perf_counter()
         sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, method="DOP853", t_eval=t_eval,
                         rtol=rtol, atol=atol)
