@@ -43,7 +43,7 @@ print(f"{'engine step, solidpend / bare rapier':58s} {e['wrapped_us_per_step'] /
 for ours, theirs, target in zip(us["reference"], sp, (80, 30)):
     # The reference timed as the product records it (analysis::ReferenceRun::run's wall_s):
     # as `sweep` runs it, and as `run` runs it (also writing reference.csv).
-    for path, label in (("sweep", "as sweep runs it"), ("run", "as run runs it, CSV written")):
+    for path, label in (("sweep", "as sweep runs it"), ("run", "as run runs it (CSV)")):
         wall = ours[f"{path}_wall_s"]
         ratio = theirs["wall_s"] / wall
         verdict = "met" if ratio >= target else f"missed by {target / ratio:.1f}x"

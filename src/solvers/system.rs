@@ -39,9 +39,9 @@ impl OdeSystem<5> for ExactSystem<'_> {
 /// The model's [`equations::accelerations`], [`diagnostics::tension_with`],
 /// [`diagnostics::anchor_power_with`] and [`diagnostics::energy`] each take their own sines
 /// (nine `sin_cos` for a right-hand side where four are distinct, and the compiler merges only
-/// some: the reference spent a quarter of its instructions on the rest). The expressions here
-/// are theirs, term for term and in their order, so every value is the same bits; tests
-/// compare the two across the circle, and the goldens compare every sample.
+/// some: taking them once, the reference runs 28% fewer instructions). The expressions here
+/// are theirs, term for term and in their order, so every value is the same bits (tests
+/// compare the two across the circle).
 #[derive(Clone, Copy, Debug)]
 pub struct ExactTerms {
     x: [f64; 4],
