@@ -7,9 +7,8 @@
 //!
 //! The reference is timed as the product runs it (`analysis::ReferenceRun::run`, as `sweep`
 //! calls it and, with its samples written as CSV, as `run` does), and broken down: DOP853 on
-//! the state alone, with the work integral through the model's functions (each with its own
-//! sines, as the reference integrated it before) and through `ExactSystem`, then the
-//! per-sample diagnostics, the fold and the CSV writer, each added in turn.
+//! the state alone, with the work integral (`ExactSystem`), then the per-sample diagnostics,
+//! the fold and the CSV writer, each added in turn.
 
 use std::hint::black_box;
 
@@ -20,7 +19,7 @@ use solidpend::model::{Params, equations};
 use solidpend::periodic;
 use solidpend::render::csv::Csv;
 use solidpend::scenario::Scenario;
-use solidpend::solvers::system::{ExactSystem, OdeSystem, PaperSystem, exact_rhs_composed};
+use solidpend::solvers::system::{ExactSystem, OdeSystem, PaperSystem};
 use solidpend::solvers::{self, Problem, Sample, Samples, dop853, rk4};
 use solidpend::spec::{EngineConfig, Precision, SolverSpec, StringModel, TimeGrid};
 
@@ -31,15 +30,6 @@ impl OdeSystem<4> for StateOnly<'_> {
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         let [a, b] = equations::accelerations(self.0, t, y);
         [y[2], y[3], a, b]
-    }
-}
-
-/// The work-augmented system through the model's functions, each taking its own sines.
-struct Composed<'a>(&'a Params);
-
-impl OdeSystem<5> for Composed<'_> {
-    fn rhs(&self, t: f64, y: &[f64; 5]) -> [f64; 5] {
-        exact_rhs_composed(self.0, t, y)
     }
 }
 
@@ -130,20 +120,17 @@ fn benches(c: &mut Criterion) {
     group.bench_function("1 dop853, state only", |b| {
         b.iter(|| integrate(&StateOnly(&p), x0, &problem, tol))
     });
-    group.bench_function("2 + work integral, the model's functions", |b| {
-        b.iter(|| integrate(&Composed(&p), y0, &problem, tol))
-    });
-    group.bench_function("3 + work integral, ExactSystem", |b| {
+    group.bench_function("2 + work integral, ExactSystem", |b| {
         b.iter(|| integrate(&exact, y0, &problem, tol))
     });
-    group.bench_function("4 + per-sample diagnostics", |b| {
+    group.bench_function("3 + per-sample diagnostics", |b| {
         b.iter(|| solvers::stream(&reference, &problem, &mut Discard).unwrap())
     });
-    group.bench_function("5 + fold: as sweep runs it", |b| {
+    group.bench_function("4 + fold: as sweep runs it", |b| {
         b.iter(|| ReferenceRun::run(&reference, &problem, None).unwrap())
     });
     // The file is created outside the timing, as `run` opens its CSVs before the solve.
-    group.bench_function("6 + CSV: as run runs it", |b| {
+    group.bench_function("5 + CSV: as run runs it", |b| {
         b.iter_batched(
             || std::fs::File::create(&csv).unwrap(),
             |file| {

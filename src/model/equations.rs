@@ -3,11 +3,12 @@
 //! tau = w t (kept as a cross-check; the tests show both give the same accelerations).
 //!
 //! The dimensional form is generic over a [`Scalar`] so that the same code, evaluated on dual
-//! numbers, yields the exact Jacobian that Newton shooting and the monodromy matrix need.
+//! numbers, yields the exact Jacobian that Newton shooting and the monodromy matrix need. Its
+//! expression is [`accelerations_from`], on sines and cosines taken once ([`Trig`]).
 
 use num_dual::DualNum;
 
-use super::{Groups, Params, State};
+use super::{Groups, Params, State, Trig};
 
 /// A real scalar the equations can be evaluated on: `f64`, or a dual number over `f64`.
 pub trait Scalar: DualNum<Primitive = f64> + Copy {}
@@ -24,11 +25,23 @@ impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
 /// (the equations of `docs/model.md` divided by m). The determinant l^2 (h^2 + J/m - h^2 cos^2)
 /// is positive because J > 0 is validated.
 pub fn accelerations<D: Scalar>(p: &Params, t: f64, x: &[D; 4]) -> [D; 2] {
-    let [theta, phi, theta_dot, phi_dot] = *x;
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = phi.sin_cos();
-    let (s, c) = (theta - phi).sin_cos();
-    let (swt, cwt) = (p.omega * t).sin_cos();
+    accelerations_from(p, &Trig::at(p, t, x), x)
+}
+
+/// [`accelerations`] from the sines and cosines `trig` of this time and state.
+#[inline]
+pub fn accelerations_from<D: Scalar>(p: &Params, trig: &Trig<D>, x: &[D; 4]) -> [D; 2] {
+    let [_, _, theta_dot, phi_dot] = *x;
+    let Trig {
+        st,
+        ct,
+        sp,
+        cp,
+        s,
+        c,
+        swt,
+        cwt,
+    } = *trig;
     let w2 = p.omega * p.omega;
     let lh = p.l * p.h;
     let f1 = -(s * phi_dot * phi_dot) * lh + (ct * (p.a * swt) - st * (p.b * cwt)) * (p.l * w2)

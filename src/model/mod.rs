@@ -1,6 +1,7 @@
 //! The physical model of `docs/model.md`: validated physical parameters, the anchor's
 //! kinematics, the derived dimensionless groups, the exact Lagrange equations, the paper's own
-//! ODE (13)-(14), and the solver-independent diagnostics (string tension, energy, anchor power).
+//! ODE (13)-(14), and the solver-independent diagnostics (string tension, energy, anchor power),
+//! whose expressions share one set of sines and cosines ([`terms`]).
 //!
 //! Coordinates are the paper's: X horizontal, Y pointing down, angles from the downward
 //! vertical. Time is physical time `t` in seconds; the dimensionless time of the paper is
@@ -10,10 +11,12 @@ pub mod diagnostics;
 pub mod equations;
 pub mod groups;
 pub mod paper_ode;
+pub mod terms;
 
 use serde::Serialize;
 
 pub use groups::Groups;
+pub use terms::{Terms, Trig};
 
 /// A state of the two degrees of freedom: `[theta, phi, theta_dot, phi_dot]`
 /// (rad, rad, rad/s, rad/s), with theta the string angle and phi the body angle.
@@ -50,12 +53,24 @@ impl Params {
     /// Anchor position O1(t) = (a sin wt, b cos wt), m (Y down).
     pub fn anchor_position(&self, t: f64) -> [f64; 2] {
         let (s, c) = (self.omega * t).sin_cos();
+        self.anchor_position_from(s, c)
+    }
+
+    /// Anchor position from `s, c` = sin wt, cos wt, m.
+    #[inline]
+    pub fn anchor_position_from(&self, s: f64, c: f64) -> [f64; 2] {
         [self.a * s, self.b * c]
     }
 
     /// Anchor velocity dO1/dt, m/s (Y down).
     pub fn anchor_velocity(&self, t: f64) -> [f64; 2] {
         let (s, c) = (self.omega * t).sin_cos();
+        self.anchor_velocity_from(s, c)
+    }
+
+    /// Anchor velocity from `s, c` = sin wt, cos wt, m/s.
+    #[inline]
+    pub fn anchor_velocity_from(&self, s: f64, c: f64) -> [f64; 2] {
         [self.a * self.omega * c, -self.b * self.omega * s]
     }
 

@@ -2,9 +2,8 @@
 //! sampled state, and the energy-work residual E(t) - E(0) - W(t); and the turning of an
 //! integrated (state + work) sequence into [`Sample`]s.
 
-use super::system::ExactTerms;
 use super::{Sample, Samples};
-use crate::model::{Params, State};
+use crate::model::{Params, State, Terms};
 
 /// The integrators' augmented initial state: the state with zero work done.
 pub(super) fn augmented(x0: State) -> [f64; 5] {
@@ -28,12 +27,12 @@ impl<'a> Augmented<'a> {
         }
     }
 
-    /// Pushes sample `k` at time `t`: the model's [`tension`](crate::model::diagnostics::tension)
-    /// and [`energy`](crate::model::diagnostics::energy), to the bit, from sines taken once ([`ExactTerms`]).
+    /// Pushes sample `k` at time `t`: the model's tension and energy, on one set of sines
+    /// ([`Terms`]).
     pub fn push(&mut self, k: usize, t: f64, y: &[f64; 5]) {
         let p = self.params;
         let x = [y[0], y[1], y[2], y[3]];
-        let terms = ExactTerms::at(p, t, &x);
+        let terms = Terms::at(p, t, &x);
         let energy = terms.energy(p);
         let e0 = *self.e0.get_or_insert(energy);
         self.out.push(&Sample {
