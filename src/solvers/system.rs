@@ -2,7 +2,7 @@
 //! (13)-(14), each augmented with the work the anchor has done, so that the energy-work
 //! residual E(t) - E(0) - W(t) of a trajectory is available at every sample.
 
-use crate::model::{Groups, Params, diagnostics, equations, paper_ode};
+use crate::model::{Groups, Params, Terms, diagnostics, paper_ode};
 
 /// dy/dt = f(t, y) on a fixed-size state; implementations allocate nothing.
 pub trait OdeSystem<const N: usize> {
@@ -11,6 +11,9 @@ pub trait OdeSystem<const N: usize> {
 
 /// The exact Lagrange equations plus W' = P, the anchor's power: y = [theta, phi, theta_dot,
 /// phi_dot, W] (rad, rad, rad/s, rad/s, J).
+///
+/// Its right-hand side is what the reference (and rk4) spend their time in, so it evaluates
+/// the model on one set of sines ([`Terms`], four `sin_cos`).
 pub struct ExactSystem<'a> {
     pub params: &'a Params,
 }
@@ -18,11 +21,14 @@ pub struct ExactSystem<'a> {
 impl OdeSystem<5> for ExactSystem<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; 5]) -> [f64; 5] {
-        let x = [y[0], y[1], y[2], y[3]];
-        let [theta_dd, phi_dd] = equations::accelerations(self.params, t, &x);
-        let tension = diagnostics::tension_with(self.params, t, &x, phi_dd);
-        let power = diagnostics::anchor_power_with(self.params, t, &x, tension);
-        [y[2], y[3], theta_dd, phi_dd, power]
+        let e = Terms::at(self.params, t, &[y[0], y[1], y[2], y[3]]);
+        [
+            y[2],
+            y[3],
+            e.theta_dd,
+            e.phi_dd,
+            e.anchor_power(self.params),
+        ]
     }
 }
 
