@@ -10,13 +10,26 @@ use std::time::{Duration, Instant};
 
 use crate::folders::{hold_lock, names_in, scenario_named, shipped_path, solidpend, stderr_of};
 
+/// The binary started with SIGINT and SIGTERM at their default disposition, as from a
+/// terminal. The test process may have been started ignoring SIGINT (a non-interactive shell
+/// ignores it in a background job, `cmd &`), and the binary rightly keeps an inherited
+/// SIG_IGN: on a fresh clone run from such a script this test saw exit 0 instead of 130.
 fn spawn(args: &[&std::ffi::OsStr]) -> Child {
-    std::process::Command::new(assert_cmd::cargo::cargo_bin("solidpend"))
+    use std::os::unix::process::CommandExt as _;
+    let mut command = std::process::Command::new(assert_cmd::cargo::cargo_bin("solidpend"));
+    command
         .args(args)
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
+        .stderr(Stdio::piped());
+    // SAFETY: signal(2) is async-signal-safe, as pre_exec requires; nothing is allocated.
+    unsafe {
+        command.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_DFL);
+            libc::signal(libc::SIGTERM, libc::SIG_DFL);
+            Ok(())
+        });
+    }
+    command.spawn().unwrap()
 }
 
 /// Waits until `ready` holds, polling. The bound only turns a hang into a failure: the
