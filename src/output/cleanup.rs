@@ -23,13 +23,27 @@ fn live() -> std::sync::MutexGuard<'static, BTreeMap<u64, PathBuf>> {
 #[derive(Debug)]
 pub(super) struct Registered(u64);
 
-impl Registered {
-    pub(super) fn new(path: &Path) -> Registered {
-        let id = NEXT.fetch_add(1, Ordering::Relaxed);
-        live().insert(id, path.to_path_buf());
-        Registered(id)
+/// The registry, held while a staging entry is created: a signal's clean-up waits until the
+/// entry is registered, so a signal that falls between its creation and its registration
+/// cannot leave it behind (a test that signalled a run the moment its staging folder appeared
+/// found the folder left in one of three runs before this).
+pub(super) struct Creating(std::sync::MutexGuard<'static, BTreeMap<u64, PathBuf>>);
+
+impl Creating {
+    /// Takes the registry; taken after any folder lock, as [`Registered::settle`] is.
+    pub(super) fn begin() -> Creating {
+        Creating(live())
     }
 
+    /// Registers the entry just created at `path`, and lets signals be handled again.
+    pub(super) fn register(mut self, path: &Path) -> Registered {
+        let id = NEXT.fetch_add(1, Ordering::Relaxed);
+        self.0.insert(id, path.to_path_buf());
+        Registered(id)
+    }
+}
+
+impl Registered {
     /// Runs `commit` (which moves the entry into place or away) with no signal clean-up in
     /// between, and forgets the entry.
     pub(super) fn settle<T>(self, commit: impl FnOnce() -> T) -> T {

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::OutputError;
 
-use super::cleanup::Registered;
+use super::cleanup::{Creating, Registered};
 use super::folder::{self, Found, Kind, MARKER};
 use super::lock::{self, FolderLock};
 use super::{create_new, err};
@@ -33,6 +33,7 @@ fn staging_dir(
     name: &str,
 ) -> Result<(tempfile::TempDir, fs::File, Registered), OutputError> {
     let _shared = FolderLock::shared(parent);
+    let creating = Creating::begin();
     let dir = tempfile::Builder::new()
         .prefix(&folder::staging_prefix(name))
         .permissions(dir_mode())
@@ -44,7 +45,7 @@ fn staging_dir(
         .open(dir.path())
         .map_err(err(dir.path()))?;
     lock::hold(&handle, dir.path())?;
-    let registered = Registered::new(dir.path());
+    let registered = creating.register(dir.path());
     Ok((dir, handle, registered))
 }
 
@@ -289,13 +290,14 @@ pub fn write_file_with<T>(
         .unwrap_or_default();
     let (staging, registered) = {
         let _shared = FolderLock::shared(&dir);
+        let creating = Creating::begin();
         let staging = tempfile::Builder::new()
             .prefix(&folder::staging_prefix(&name))
             .permissions(file_mode())
             .tempfile_in(&dir)
             .map_err(err(&dir))?;
         lock::hold(staging.as_file(), staging.path())?;
-        let registered = Registered::new(staging.path());
+        let registered = creating.register(staging.path());
         (staging, registered)
     };
     let mut w = std::io::BufWriter::with_capacity(1 << 16, staging);
@@ -318,13 +320,14 @@ pub fn create_file_once(path: &Path, bytes: &[u8]) -> Result<bool, OutputError> 
         .unwrap_or_default();
     let (mut staging, registered) = {
         let _shared = FolderLock::shared(&dir);
+        let creating = Creating::begin();
         let staging = tempfile::Builder::new()
             .prefix(&folder::staging_prefix(&name))
             .permissions(file_mode())
             .tempfile_in(&dir)
             .map_err(err(&dir))?;
         lock::hold(staging.as_file(), staging.path())?;
-        let registered = Registered::new(staging.path());
+        let registered = creating.register(staging.path());
         (staging, registered)
     };
     staging.write_all(bytes).map_err(err(staging.path()))?;
