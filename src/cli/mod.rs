@@ -8,6 +8,7 @@ mod claims;
 mod explain;
 mod progress;
 mod run;
+mod shard;
 mod sweep;
 
 use std::path::PathBuf;
