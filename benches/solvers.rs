@@ -179,12 +179,7 @@ fn benches(c: &mut Criterion) {
         StringModel::Multibody,
     ] {
         for precision in [Precision::F64, Precision::F32] {
-            let spec = SolverSpec::Engine(EngineConfig {
-                dt_s: 1e-3,
-                substeps: 4,
-                string,
-                precision,
-            });
+            let spec = SolverSpec::Engine(EngineConfig::rapier(string, precision, 1e-3, 4));
             group.bench_function(format!("{string:?} {precision:?}"), |b| {
                 b.iter(|| solvers::run(&spec, &problem).unwrap())
             });

@@ -149,12 +149,7 @@ fn main() {
     let mp = analysis::prepare(moderate, Some(&[])).unwrap();
     let mut engine_problem = mp.problem();
     engine_problem.grid.n_intervals = 200; // 10 s at time.sample = 0.05
-    let config = EngineConfig {
-        dt_s: 1e-3,
-        substeps: 4,
-        string: StringModel::Rope,
-        precision: Precision::F64,
-    };
+    let config = EngineConfig::rapier(StringModel::Rope, Precision::F64, 1e-3, 4);
     let engine_steps = 10_000;
     let wrapped = best(3, || {
         black_box(solvers::run(&SolverSpec::Engine(config), &engine_problem).unwrap());

@@ -31,12 +31,7 @@ fn main() {
         ] {
             for precision in [Precision::F64, Precision::F32] {
                 for dt in dts {
-                    let spec = SolverSpec::Engine(EngineConfig {
-                        dt_s: dt,
-                        substeps: 4,
-                        string,
-                        precision,
-                    });
+                    let spec = SolverSpec::Engine(EngineConfig::rapier(string, precision, dt, 4));
                     let t = solvers::run(&spec, &problem).unwrap();
                     let amplitudes = metrics::amplitudes(&reference.states);
                     let e = metrics::against(&reference.states, &t.states, &amplitudes);

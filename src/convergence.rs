@@ -80,7 +80,7 @@ pub fn refined(
 
 /// Whether solver `id` is refined beside the studied one, for the work-precision plot.
 fn in_work_plot(id: SolverId) -> bool {
-    id == SolverId::Rk4 || matches!(id.kind(), SolverKind::Engine { .. })
+    id == SolverId::Rk4 || matches!(id.kind(), SolverKind::Engine(_))
 }
 
 /// Runs the study of `solver` over `levels` halvings of its configured dt.

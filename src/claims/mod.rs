@@ -171,7 +171,7 @@ fn floquet(world: SolverId, prepared: &analysis::Prepared) -> Result<f64, String
         .map(|o| o.max_modulus)
         .map_err(|e| format!("the consistent ODE has no periodic orbit here: {e}")),
         _ => Err(match world.kind() {
-            SolverKind::Engine { .. } => {
+            SolverKind::Engine(_) => {
                 "the engine never sees the equations: it has no monodromy matrix".to_string()
             }
             SolverKind::Series(_) => {

@@ -76,11 +76,17 @@ pub fn settings(a: &Analysis) -> Table {
             ),
             SolverSpec::FixedStep { dt_s, .. } => ("RK4, fixed step", format!("dt {dt_s:e} s")),
             SolverSpec::Engine(c) => (
-                "rapier2d engine",
-                format!(
-                    "dt {:e} s, {} substeps, {} string, {} precision",
-                    c.dt_s, c.substeps, c.string, c.precision
-                ),
+                c.engine.kind(),
+                match c.engine {
+                    crate::spec::EngineName::Mujoco => format!(
+                        "dt {:e} s, {} integrator, generalized coordinates",
+                        c.dt_s, c.integrator
+                    ),
+                    _ => format!(
+                        "dt {:e} s, {} substeps, {} string, {} precision",
+                        c.dt_s, c.substeps, c.string, c.precision
+                    ),
+                },
             ),
             SolverSpec::Series(s) => (
                 "closed-form series",

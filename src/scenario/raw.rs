@@ -17,7 +17,8 @@ use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use strum::VariantNames;
 
 use crate::spec::{
-    Metric, Precision, Quantity, SeriesVariant, SolverId, SolverKind, StringModel, Tolerances,
+    Integrator, Metric, Precision, Quantity, SeriesVariant, SolverId, SolverKind, StringModel,
+    Tolerances,
 };
 
 #[derive(Debug, Deserialize)]
@@ -157,6 +158,8 @@ pub struct RawSolvers {
     /// The fixed-step solvers, in the order given.
     pub fixed: Vec<(SolverId, RawFixedStep)>,
     pub rapier: Option<RawRapier>,
+    pub box2d: Option<RawBox2d>,
+    pub mujoco: Option<RawMujoco>,
     pub series: Option<RawSeries>,
 }
 
@@ -168,7 +171,7 @@ static SOLVER_KEYS: LazyLock<Vec<&'static str>> = LazyLock::new(|| {
             .filter(|id| id.kind() == SolverKind::FixedStep)
             .map(SolverId::as_str),
     );
-    keys.extend(["rapier", "series"]);
+    keys.extend(["rapier", "box2d", "mujoco", "series"]);
     keys
 });
 
@@ -186,6 +189,8 @@ impl<'de> Deserialize<'de> for RawSolvers {
                     match key.as_str() {
                         "reference" => out.reference = Some(map.next_value()?),
                         "rapier" => out.rapier = Some(map.next_value()?),
+                        "box2d" => out.box2d = Some(map.next_value()?),
+                        "mujoco" => out.mujoco = Some(map.next_value()?),
                         "series" => out.series = Some(map.next_value()?),
                         other => match other.parse::<SolverId>() {
                             Ok(id) if id.kind() == SolverKind::FixedStep => {
@@ -218,6 +223,23 @@ pub struct RawRapier {
     pub strings: Option<Vec<StringModel>>,
     /// `"f64"`, `"f32"` or a list of both.
     pub precision: Option<OneOrMany<Precision>>,
+}
+
+/// `[solvers].box2d = { dt, substeps, strings }`: Box2D v3's distance joint and rope.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBox2d {
+    pub dt: f64,
+    pub substeps: Option<i64>,
+    pub strings: Option<Vec<StringModel>>,
+}
+
+/// `[solvers].mujoco = { dt, integrators }`: MuJoCo in generalized coordinates.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMujoco {
+    pub dt: f64,
+    pub integrators: Option<Vec<Integrator>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -4,15 +4,17 @@
 
 use super::body::body;
 use super::checks;
-use super::raw::{InitialFrom, RawInitial, RawRapier, RawScenario, RawSolvers};
+use super::raw::{
+    InitialFrom, RawBox2d, RawInitial, RawMujoco, RawRapier, RawScenario, RawSolvers,
+};
 use super::rules::Check;
 use super::series;
 use super::{Initial, Scenario, SeriesRefusal};
 use crate::error::InputError;
 use crate::model::{Groups, Params};
 use crate::spec::{
-    CONVERGENCE_LEVELS, EngineConfig, Precision, SolverId, SolverSpec, StringModel, TimeGrid,
-    Tolerances,
+    CONVERGENCE_LEVELS, EngineConfig, EngineModel, EngineName, Integrator, Precision, SolverId,
+    SolverSpec, StringModel, TimeGrid, Tolerances,
 };
 
 /// Gravity when the file gives none, m/s^2.
@@ -387,6 +389,14 @@ fn solvers(
         let dt_s = fixed("solvers.rapier.dt", e.dt)?;
         specs.extend(engine(c, e, dt_s)?);
     }
+    if let Some(e) = &raw.box2d {
+        let dt_s = fixed("solvers.box2d.dt", e.dt)?;
+        specs.extend(box2d(c, e, dt_s)?);
+    }
+    if let Some(e) = &raw.mujoco {
+        let dt_s = fixed("solvers.mujoco.dt", e.dt)?;
+        specs.extend(mujoco(c, e, dt_s)?);
+    }
     Ok(specs)
 }
 
@@ -422,16 +432,87 @@ fn tolerance(c: &Check, key: &str, v: f64, min: f64) -> Result<f64, InputError> 
 /// Substeps above this are far past where the engine's error stops improving.
 pub const MAX_SUBSTEPS: i64 = 1000;
 
-/// Every (string model, precision) pair the `rapier` table asks for.
-fn engine(c: &Check, raw: &RawRapier, dt_s: f64) -> Result<Vec<SolverSpec>, InputError> {
-    let substeps = raw.substeps.unwrap_or(4);
+/// An engine table's `substeps` (default 4), checked.
+fn substeps(c: &Check, key: &str, raw: Option<i64>) -> Result<usize, InputError> {
+    let substeps = raw.unwrap_or(4);
     if !(1..=MAX_SUBSTEPS).contains(&substeps) {
         return Err(c.invalid(
-            "solvers.rapier.substeps",
+            key,
             substeps,
             format!("must be a whole number from 1 to {MAX_SUBSTEPS}"),
         ));
     }
+    Ok(substeps as usize)
+}
+
+/// Every string model the `box2d` table asks for (distance, rope; default distance).
+fn box2d(c: &Check, raw: &RawBox2d, dt_s: f64) -> Result<Vec<SolverSpec>, InputError> {
+    let substeps = substeps(c, "solvers.box2d.substeps", raw.substeps)?;
+    let strings = raw
+        .strings
+        .clone()
+        .unwrap_or_else(|| vec![StringModel::Distance]);
+    c.distinct("solvers.box2d.strings", &strings)?;
+    strings
+        .iter()
+        .enumerate()
+        .map(|(i, &string)| {
+            let model = EngineModel {
+                engine: EngineName::Box2d,
+                string,
+                precision: Precision::F32,
+                integrator: Integrator::Euler,
+            };
+            SolverId::engine(model)
+                .map(|_| SolverSpec::Engine(EngineConfig::new(model, dt_s, substeps)))
+                .ok_or_else(|| {
+                    c.invalid(
+                        &format!("solvers.box2d.strings[{i}]"),
+                        format!("\"{string}\""),
+                        "is not a Box2D formulation: Box2D has \"distance\" and \"rope\" \
+                         (a revolute chain through a light link cannot hold the mass ratio; \
+                         docs/engine.md); reduced coordinates are rapier's \"multibody\" and \
+                         [solvers].mujoco",
+                    )
+                })
+        })
+        .collect()
+}
+
+/// Every integrator the `mujoco` table asks for (rk4, euler; default rk4). Refused in a build
+/// without the `mujoco` feature, with how to get one.
+fn mujoco(c: &Check, raw: &RawMujoco, dt_s: f64) -> Result<Vec<SolverSpec>, InputError> {
+    if !cfg!(feature = "mujoco") {
+        return Err(c.invalid(
+            "solvers.mujoco",
+            "{ ... }",
+            "needs MuJoCo, which this build of solidpend does not have: fetch the library \
+             with `deploy/mujoco/fetch.sh`, then build with `cargo run --release --features \
+             mujoco -- ...` (README, \"MuJoCo\"); or remove the key",
+        ));
+    }
+    let integrators = raw
+        .integrators
+        .clone()
+        .unwrap_or_else(|| vec![Integrator::Rk4]);
+    c.distinct("solvers.mujoco.integrators", &integrators)?;
+    Ok(integrators
+        .iter()
+        .map(|&integrator| {
+            let model = EngineModel {
+                engine: EngineName::Mujoco,
+                string: StringModel::Multibody,
+                precision: Precision::F64,
+                integrator,
+            };
+            SolverSpec::Engine(EngineConfig::new(model, dt_s, 1))
+        })
+        .collect())
+}
+
+/// Every (string model, precision) pair the `rapier` table asks for.
+fn engine(c: &Check, raw: &RawRapier, dt_s: f64) -> Result<Vec<SolverSpec>, InputError> {
+    let substeps = substeps(c, "solvers.rapier.substeps", raw.substeps)?;
     let strings = raw
         .strings
         .clone()
@@ -446,12 +527,13 @@ fn engine(c: &Check, raw: &RawRapier, dt_s: f64) -> Result<Vec<SolverSpec>, Inpu
         .iter()
         .flat_map(|&precision| {
             strings.iter().map(move |&string| {
-                SolverSpec::Engine(EngineConfig {
-                    dt_s,
-                    substeps: substeps as usize,
+                let model = EngineModel {
+                    engine: EngineName::Rapier,
                     string,
                     precision,
-                })
+                    integrator: Integrator::Euler,
+                };
+                SolverSpec::Engine(EngineConfig::new(model, dt_s, substeps))
             })
         })
         .collect())

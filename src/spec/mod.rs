@@ -13,6 +13,6 @@ mod solver;
 pub use body::{Body, Shape, ShapeKind, is_strictly_convex_ccw, signed_area2};
 pub use check::{Bound, Metric, Quantity};
 pub use solver::{
-    CONVERGENCE_LEVELS, EngineConfig, Precision, SeriesSpec, SeriesVariant, SolverId, SolverKind,
-    SolverSpec, StringModel, TimeGrid, Tolerances,
+    CONVERGENCE_LEVELS, EngineConfig, EngineModel, EngineName, Integrator, Precision, SeriesSpec,
+    SeriesVariant, SolverId, SolverKind, SolverSpec, StringModel, TimeGrid, Tolerances,
 };

@@ -53,6 +53,18 @@ pub enum SolverId {
     RapierRopeF32,
     /// rapier2d (f32) with a reduced-coordinate multibody in the anchor's frame.
     RapierMultibodyF32,
+    /// Box2D v3 with a rigid distance joint.
+    #[strum(serialize = "box2d-distance")]
+    #[serde(rename = "box2d-distance")]
+    Box2dDistance,
+    /// Box2D v3 with a rope: a distance joint limited to [min, l], its spring on at 0 Hz.
+    #[strum(serialize = "box2d-rope")]
+    #[serde(rename = "box2d-rope")]
+    Box2dRope,
+    /// MuJoCo in generalized coordinates, its RK4 integrator (cargo feature `mujoco`).
+    MujocoRk4,
+    /// MuJoCo in generalized coordinates, its semi-implicit Euler integrator (feature `mujoco`).
+    MujocoEuler,
     /// The paper's series, eqs. (22)-(23), as printed.
     SeriesPrinted,
     /// The paper's method done right: errata fixed, e = h/l.
@@ -68,47 +80,50 @@ pub enum SolverKind {
     Reference,
     /// A fixed-step integrator with `dt` (`[solvers].<id> = { dt }`).
     FixedStep,
-    /// The physics engine with this string model and precision (`[solvers].rapier`).
-    Engine {
-        string: StringModel,
-        precision: Precision,
-    },
+    /// A physics engine with this string model, precision and integrator
+    /// (`[solvers].rapier`, `.box2d`, `.mujoco`).
+    Engine(EngineModel),
     /// A closed-form series (`[solvers].series`).
     Series(SeriesVariant),
+}
+
+/// One engine formulation: which engine, how it models the string, in which precision, with
+/// which integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct EngineModel {
+    pub engine: EngineName,
+    pub string: StringModel,
+    pub precision: Precision,
+    pub integrator: Integrator,
 }
 
 impl SolverId {
     /// The registry: what each id is. The one place that knows it.
     pub fn kind(self) -> SolverKind {
-        use SolverKind::{Engine, FixedStep, Series};
-        use {Precision::*, SeriesVariant as V, StringModel::*};
+        use SolverKind::{FixedStep, Series};
+        use {EngineName::*, Integrator::*, Precision::*, SeriesVariant as V, StringModel::*};
+        let engine = |engine, string, precision, integrator| {
+            SolverKind::Engine(EngineModel {
+                engine,
+                string,
+                precision,
+                integrator,
+            })
+        };
         match self {
             SolverId::Reference => SolverKind::Reference,
             SolverId::Rk4 | SolverId::PaperOde | SolverId::PaperOdeConsistent => FixedStep,
-            SolverId::RapierDistance => Engine {
-                string: Distance,
-                precision: F64,
-            },
-            SolverId::RapierRope => Engine {
-                string: Rope,
-                precision: F64,
-            },
-            SolverId::RapierMultibody => Engine {
-                string: Multibody,
-                precision: F64,
-            },
-            SolverId::RapierDistanceF32 => Engine {
-                string: Distance,
-                precision: F32,
-            },
-            SolverId::RapierRopeF32 => Engine {
-                string: Rope,
-                precision: F32,
-            },
-            SolverId::RapierMultibodyF32 => Engine {
-                string: Multibody,
-                precision: F32,
-            },
+            SolverId::RapierDistance => engine(Rapier, Distance, F64, Euler),
+            SolverId::RapierRope => engine(Rapier, Rope, F64, Euler),
+            SolverId::RapierMultibody => engine(Rapier, Multibody, F64, Euler),
+            SolverId::RapierDistanceF32 => engine(Rapier, Distance, F32, Euler),
+            SolverId::RapierRopeF32 => engine(Rapier, Rope, F32, Euler),
+            SolverId::RapierMultibodyF32 => engine(Rapier, Multibody, F32, Euler),
+            // Box2D's `double-precision` makes only world positions f64: an f32-class engine.
+            SolverId::Box2dDistance => engine(Box2d, Distance, F32, Euler),
+            SolverId::Box2dRope => engine(Box2d, Rope, F32, Euler),
+            SolverId::MujocoRk4 => engine(Mujoco, Multibody, F64, Rk4),
+            SolverId::MujocoEuler => engine(Mujoco, Multibody, F64, Euler),
             SolverId::SeriesPrinted => Series(V::Printed),
             SolverId::SeriesCorrected => Series(V::Corrected),
             SolverId::SeriesSmallForcing => Series(V::SmallForcing),
@@ -133,9 +148,17 @@ impl SolverId {
             .join(", ")
     }
 
-    /// The engine id of `string` at `precision`.
-    pub fn engine(string: StringModel, precision: Precision) -> SolverId {
-        Self::find(SolverKind::Engine { string, precision })
+    /// The id of an engine formulation, if the registry has one.
+    pub fn engine(model: EngineModel) -> Option<SolverId> {
+        SolverId::all().find(|id| id.kind() == SolverKind::Engine(model))
+    }
+
+    /// The engine formulation of an engine id.
+    pub fn engine_model(self) -> Option<EngineModel> {
+        match self.kind() {
+            SolverKind::Engine(m) => Some(m),
+            _ => None,
+        }
     }
 
     /// The id of the series `variant`.
@@ -150,6 +173,57 @@ impl SolverId {
     }
 }
 
+/// Which physics engine.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Display, EnumIter, IntoStaticStr,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum EngineName {
+    /// rapier2d 0.36 (pure Rust), f64 or f32.
+    Rapier,
+    /// Box2D v3.2 (C, through `boxdd`).
+    #[strum(serialize = "box2d")]
+    #[serde(rename = "box2d")]
+    Box2d,
+    /// MuJoCo 3.17 (C, through `mujoco-rs`; cargo feature `mujoco`).
+    Mujoco,
+}
+
+impl EngineName {
+    /// The engine's name as its users know it, for reports.
+    pub fn title(self) -> &'static str {
+        match self {
+            EngineName::Rapier => "rapier2d 0.36",
+            EngineName::Box2d => "Box2D 3.2",
+            EngineName::Mujoco => "MuJoCo 3.17",
+        }
+    }
+
+    /// The solver kind an id of this engine is, for the solvers table.
+    pub fn kind(self) -> &'static str {
+        match self {
+            EngineName::Rapier => "rapier2d engine",
+            EngineName::Box2d => "Box2D v3 engine",
+            EngineName::Mujoco => "MuJoCo engine",
+        }
+    }
+}
+
+/// How an engine integrates.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Display, EnumIter, IntoStaticStr,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum Integrator {
+    /// Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity;
+    /// rapier and Box2D do it once per substep.
+    Euler,
+    /// The classical fourth-order Runge-Kutta (MuJoCo's `RK4`).
+    Rk4,
+}
+
 /// How the string is modelled in the engine.
 #[derive(
     Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Display, EnumIter, IntoStaticStr,
@@ -157,12 +231,14 @@ impl SolverId {
 #[serde(rename_all = "kebab-case")]
 #[strum(serialize_all = "kebab-case")]
 pub enum StringModel {
-    /// A bilateral distance constraint |O1 O2| = l (a stiff acceleration-based motor).
+    /// A bilateral distance constraint |O1 O2| = l (rapier: a stiff acceleration-based motor;
+    /// Box2D: a rigid distance joint).
     Distance,
-    /// rapier's one-sided rope joint: |O1 O2| <= l, so the string can go slack.
+    /// A one-sided rope: |O1 O2| <= l, so the string can go slack.
     Rope,
-    /// Reduced coordinates: fixed root, revolute, massless string link, revolute, body, in the
-    /// anchor's frame.
+    /// Reduced coordinates: the string a hinge, rigid by construction (rapier: fixed root,
+    /// revolute, massless link, revolute, body, in the anchor's frame; MuJoCo: hinges on one
+    /// body with the anchor's slides prescribed).
     Multibody,
 }
 
@@ -220,10 +296,53 @@ pub struct Tolerances {
 pub struct EngineConfig {
     /// Engine step, s; divides the sample interval.
     pub dt_s: f64,
-    /// rapier's solver substeps per step (`num_solver_iterations`).
+    /// The engine's solver substeps per step (rapier's `num_solver_iterations`, Box2D's
+    /// `subStepCount`; 1 for MuJoCo, which has none).
     pub substeps: usize,
+    pub engine: EngineName,
     pub string: StringModel,
     pub precision: Precision,
+    pub integrator: Integrator,
+}
+
+impl EngineConfig {
+    /// The formulation this configuration runs.
+    pub fn model(&self) -> EngineModel {
+        EngineModel {
+            engine: self.engine,
+            string: self.string,
+            precision: self.precision,
+            integrator: self.integrator,
+        }
+    }
+
+    /// rapier's formulation `string` in `precision` at step `dt_s` with `substeps`.
+    pub fn rapier(
+        string: StringModel,
+        precision: Precision,
+        dt_s: f64,
+        substeps: usize,
+    ) -> EngineConfig {
+        let model = EngineModel {
+            engine: EngineName::Rapier,
+            string,
+            precision,
+            integrator: Integrator::Euler,
+        };
+        EngineConfig::new(model, dt_s, substeps)
+    }
+
+    /// A configuration of `model` at step `dt_s` with `substeps`.
+    pub fn new(model: EngineModel, dt_s: f64, substeps: usize) -> EngineConfig {
+        EngineConfig {
+            dt_s,
+            substeps,
+            engine: model.engine,
+            string: model.string,
+            precision: model.precision,
+            integrator: model.integrator,
+        }
+    }
 }
 
 /// The validated settings of one solver, as a scenario's `[solvers]` table chose them.
@@ -246,7 +365,8 @@ impl SolverSpec {
         match self {
             SolverSpec::Reference(_) => SolverId::Reference,
             SolverSpec::FixedStep { id, .. } => *id,
-            SolverSpec::Engine(c) => SolverId::engine(c.string, c.precision),
+            SolverSpec::Engine(c) => SolverId::engine(c.model())
+                .expect("validation builds only registered engine formulations"),
             SolverSpec::Series(s) => SolverId::series(s.variant),
         }
     }

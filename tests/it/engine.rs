@@ -21,12 +21,7 @@ const REFERENCE: SolverSpec = SolverSpec::Reference(Tolerances {
 });
 
 fn engine(dt_s: f64, string: StringModel, precision: Precision) -> SolverSpec {
-    SolverSpec::Engine(EngineConfig {
-        dt_s,
-        substeps: 4,
-        string,
-        precision,
-    })
+    SolverSpec::Engine(EngineConfig::rapier(string, precision, dt_s, 4))
 }
 
 /// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
@@ -361,7 +356,7 @@ fn analysed(name: &str) -> analysis::Analysis {
 }
 
 fn engine_ids() -> impl Iterator<Item = SolverId> {
-    SolverId::all().filter(|id| matches!(id.kind(), solidpend::spec::SolverKind::Engine { .. }))
+    SolverId::all().filter(|id| matches!(id.kind(), solidpend::spec::SolverKind::Engine(_)))
 }
 
 #[test]
@@ -440,12 +435,8 @@ fn the_engine_tension_at_rest_is_m_g() {
     sc.initial = solidpend::scenario::Initial::State { state: [0.0; 4] };
     for substeps in [1, 4, 16] {
         for string in [StringModel::Distance, StringModel::Rope] {
-            let spec = SolverSpec::Engine(EngineConfig {
-                dt_s: 1e-3,
-                substeps,
-                string,
-                precision: Precision::F64,
-            });
+            let spec =
+                SolverSpec::Engine(EngineConfig::rapier(string, Precision::F64, 1e-3, substeps));
             let t = &runs(&sc, 1.0, 0.05, &[spec])[0];
             let mg = sc.params.m * sc.params.g;
             for v in t.diagnostics.tension.as_ref().unwrap() {

@@ -6,7 +6,10 @@
 use std::str::FromStr;
 
 use solidpend::scenario::Scenario;
-use solidpend::spec::{Precision, SeriesVariant, SolverId, SolverKind, StringModel};
+use solidpend::spec::{
+    EngineModel, EngineName, Integrator, Precision, SeriesVariant, SolverId, SolverKind,
+    StringModel,
+};
 use strum::IntoEnumIterator;
 
 #[test]
@@ -29,16 +32,32 @@ fn every_id_round_trips_through_display_fromstr_and_serde() {
 fn every_engine_and_series_kind_has_exactly_one_id() {
     for string in StringModel::iter() {
         for precision in Precision::iter() {
-            let kind = SolverKind::Engine { string, precision };
+            let model = EngineModel {
+                engine: EngineName::Rapier,
+                string,
+                precision,
+                integrator: Integrator::Euler,
+            };
+            let kind = SolverKind::Engine(model);
             let ids: Vec<_> = SolverId::all().filter(|id| id.kind() == kind).collect();
             assert_eq!(ids.len(), 1, "{kind:?}: {ids:?}");
-            assert_eq!(SolverId::engine(string, precision), ids[0]);
+            assert_eq!(SolverId::engine(model), Some(ids[0]));
             // f32 is part of the id; f64 is the default and unmarked.
             assert_eq!(
                 ids[0].as_str().ends_with("-f32"),
                 precision == Precision::F32
             );
             assert!(ids[0].as_str().starts_with(&format!("rapier-{string}")));
+        }
+    }
+    // Every engine id names its engine first, and its formulation is unique.
+    for id in SolverId::all() {
+        if let Some(model) = id.engine_model() {
+            assert!(
+                id.as_str().starts_with(&format!("{}-", model.engine)),
+                "{id}"
+            );
+            assert_eq!(SolverId::engine(model), Some(id));
         }
     }
     for variant in SeriesVariant::iter() {

@@ -1,26 +1,23 @@
-//! The physics-engine solvers `rapier-distance`, `rapier-rope` and `rapier-multibody`, each in
-//! f64 (`rapier2d-f64`) and f32 (`rapier2d`, ids ending `-f32`): rapier2d
-//! simulates the pendulum from bodies, a joint and a moving anchor, never from the Lagrange
-//! equations, so it is the testbed's independent witness.
+//! The physics-engine solvers: rapier2d (`rapier-*`), Box2D v3 (`box2d-*`) and MuJoCo
+//! (`mujoco-*`, with the cargo feature `mujoco`). Each engine simulates the pendulum from
+//! bodies, a joint and a moving anchor, never from the Lagrange equations, so each is an
+//! independent witness, and together they tell physics from one engine's defect.
 //!
-//! Both precisions are compiled in from one adapter source (`adapter.rs`), instantiated once
-//! over `rapier2d-f64` ([`f64`](self::f64)) and once over `rapier2d` (`f32`). Only this module
-//! imports rapier. Nothing in rapier's defaults may bias a comparison: sleeping and CCD are
-//! off, damping is zero (multibody joints included), velocity clamps are raised, and joint
-//! softness stays at its rigid default.
-//!
-//! The `multibody` formulation runs in the anchor's frame: rapier 0.36.1 cannot drive a
-//! kinematic multibody root (the root never moves, and with a fixed anchor the free period
-//! comes out wrong), and prescribed kinematic joints move the anchor without the pendulum
-//! feeling it; the adapter's tests document both. So the root is fixed and the anchor's
-//! acceleration, taken at mid-step, is folded into gravity.
+//! An engine is one adapter implementing [`neutral::World`] (build the world, move the anchor,
+//! step, read the body back); [`neutral`] holds everything else once: the stepping loop over
+//! the grid, the continued angles, the rates at the sample instant, the tension from the
+//! body's momentum balance, the energy residual, drift and slack. Only this module imports an
+//! engine crate.
 
-mod f32;
-mod f64;
+mod box2d;
+#[cfg(feature = "mujoco")]
+mod mujoco;
+pub mod neutral;
+mod rapier;
 
 use super::{Cost, Problem, Samples, Solver};
 use crate::error::SolveError;
-use crate::spec::{EngineConfig, Precision};
+use crate::spec::{EngineConfig, EngineName};
 
 /// The engine solver for one configuration.
 pub struct Engine {
@@ -29,9 +26,15 @@ pub struct Engine {
 
 impl Solver for Engine {
     fn solve(&self, problem: &Problem, out: &mut dyn Samples) -> Result<Cost, SolveError> {
-        match self.config.precision {
-            Precision::F64 => f64::simulate(problem, &self.config, out),
-            Precision::F32 => f32::simulate(problem, &self.config, out),
+        match self.config.engine {
+            EngineName::Rapier => rapier::simulate(problem, &self.config, out),
+            EngineName::Box2d => box2d::simulate(problem, &self.config, out),
+            #[cfg(feature = "mujoco")]
+            EngineName::Mujoco => mujoco::simulate(problem, &self.config, out),
+            #[cfg(not(feature = "mujoco"))]
+            EngineName::Mujoco => unreachable!(
+                "validation refuses [solvers].mujoco in a build without the `mujoco` feature"
+            ),
         }
     }
 }

@@ -61,12 +61,7 @@ fn errors(p: &Params, x0: State, seconds: f64, string: StringModel, rates: Rates
         &problem,
     )
     .unwrap();
-    let config = EngineConfig {
-        dt_s: 1e-3,
-        substeps: 4,
-        string,
-        precision: Precision::F64, // a label only; `Real` decides
-    };
+    let config = EngineConfig::rapier(string, Precision::F64, 1e-3, 4);
     let mut engine = Trajectory::default();
     run(&problem, &config, rates, &mut engine).unwrap();
     std::array::from_fn(|q| {

@@ -15,7 +15,10 @@ use super::rapier::prelude::*;
 
 use crate::error::SolveError;
 use crate::model::{Params, State};
-use crate::solvers::{Cost, Problem, Sample, Samples};
+use crate::solvers::engine::neutral::{
+    self, Frame, Reading, Stepping, anchor_at, anchor_velocity, com_velocity, o2_position,
+};
+use crate::solvers::{Cost, Problem, Samples};
 use crate::spec::{Body, EngineConfig, ShapeKind, SolverSpec, StringModel};
 
 /// The distance formulation's motor stiffness: docs/engine.md measured 1e6 drifting 1.7e-5 m
@@ -30,26 +33,6 @@ fn v(x: f64, y: f64) -> Vector {
     Vector::new(r(x), r(y))
 }
 
-/// O1(t) in engine coordinates (Y up).
-fn anchor_at(p: &Params, t: f64) -> [f64; 2] {
-    let [x, y] = p.anchor_position(t);
-    [x, -y]
-}
-
-fn anchor_velocity(p: &Params, t: f64) -> [f64; 2] {
-    let [x, y] = p.anchor_velocity(t);
-    [x, -y]
-}
-
-/// The centre-of-mass velocity (Y up) of state `x` when the anchor moves at `v_o1` (Y up).
-fn com_velocity(p: &Params, x: &State, v_o1: [f64; 2]) -> [f64; 2] {
-    let [theta, phi, theta_dot, phi_dot] = *x;
-    // Paper coordinates (Y down), then flip y.
-    let vx = p.l * theta_dot * theta.cos() + p.h * phi_dot * phi.cos();
-    let vy = -p.l * theta_dot * theta.sin() - p.h * phi_dot * phi.sin();
-    [v_o1[0] + vx, v_o1[1] - vy]
-}
-
 /// A built world and the handles the loop needs.
 struct Rig {
     world: PhysicsWorld,
@@ -60,6 +43,8 @@ struct Rig {
     string: StringModel,
     /// The multibody runs in the anchor's frame: world = frame + O1(t).
     anchor_frame: bool,
+    /// a = b = 0: the anchor's frame is the world's.
+    fixed_anchor: bool,
 }
 
 fn world(p: &Params, dt: f64, substeps: usize) -> PhysicsWorld {
@@ -134,12 +119,11 @@ fn shape_collider(body: &Body) -> Option<Collider> {
 fn build(problem: &Problem, config: &EngineConfig) -> Rig {
     let p = problem.params;
     let x0 = problem.initial;
-    let (st, ct) = x0[0].sin_cos();
     match config.string {
         StringModel::Distance | StringModel::Rope => {
             let mut world = world(p, config.dt_s, config.substeps);
             let o1 = anchor_at(p, 0.0);
-            let o2 = [o1[0] + p.l * st, o1[1] - p.l * ct];
+            let o2 = o2_position(p, &x0, o1);
             let anchor = world.insert_body(
                 RigidBodyBuilder::kinematic_position_based()
                     .translation(v(o1[0], o1[1]))
@@ -174,6 +158,7 @@ fn build(problem: &Problem, config: &EngineConfig) -> Rig {
                 joint: Some(joint),
                 string: config.string,
                 anchor_frame: false,
+                fixed_anchor: p.a == 0.0 && p.b == 0.0,
             }
         }
         StringModel::Multibody => multibody(problem, config, false),
@@ -186,7 +171,6 @@ fn build(problem: &Problem, config: &EngineConfig) -> Rig {
 fn multibody(problem: &Problem, config: &EngineConfig, kinematic_root: bool) -> Rig {
     let p = problem.params;
     let x0 = problem.initial;
-    let (st, ct) = x0[0].sin_cos();
     let mut world = world(p, config.dt_s, config.substeps);
     let o1 = if kinematic_root {
         anchor_at(p, 0.0)
@@ -209,7 +193,7 @@ fn multibody(problem: &Problem, config: &EngineConfig, kinematic_root: bool) -> 
             .angular_damping(0.0)
             .allow_fast_rotation(true),
     );
-    let o2 = [o1[0] + p.l * st, o1[1] - p.l * ct];
+    let o2 = o2_position(p, &x0, o1);
     // Relative to the anchor the body moves with the relative velocity.
     let v_c = com_velocity(p, &x0, [0.0, 0.0]);
     let body = world.insert_body(body_builder(p, problem.body, &x0, o2, v_c));
@@ -253,17 +237,77 @@ fn multibody(problem: &Problem, config: &EngineConfig, kinematic_root: bool) -> 
         joint: None,
         string: StringModel::Multibody,
         anchor_frame: !kinematic_root,
+        fixed_anchor: p.a == 0.0 && p.b == 0.0,
     }
 }
 
-// Reading the world back over the grid (and the rates, the unwrapped angles, the tension).
-#[allow(clippy::duplicate_mod)]
-#[path = "sampling.rs"]
-mod sampling;
+impl neutral::World for Rig {
+    fn step(&mut self, p: &Params, t: f64, t_next: f64) {
+        step(self, p, t, t_next);
+    }
 
-pub use sampling::simulate;
+    fn read(&self) -> Reading {
+        let rb = &self.world.bodies[self.body];
+        let o2 = rb.translation();
+        let lv = rb.linvel();
+        // The rope's only constraint is its max-distance limit on the coupled linear axes.
+        let slack = (self.string == StringModel::Rope).then(|| {
+            self.joint
+                .and_then(|h| self.world.impulse_joints.get(h))
+                .is_some_and(|j| j.data.limits[JointAxis::LinX as usize].impulse <= 0.0)
+        });
+        // C sits at (0, -h) in the body frame by construction; rapier's own
+        // `center_of_mass()` is not updated until the first step, so it is not used.
+        Reading {
+            o2: [o2.x as f64, o2.y as f64],
+            angle: rb.rotation().angle() as f64,
+            v_com: [lv.x as f64, lv.y as f64],
+            omega: rb.angvel() as f64,
+            slack,
+        }
+    }
+
+    fn frame(&self) -> Frame {
+        // On a fixed anchor the anchor's frame is the world's (O1 at the origin, no extra
+        // gravity), so the multibody's tension and energy can be read too.
+        if self.anchor_frame && !self.fixed_anchor {
+            Frame::Anchor
+        } else {
+            Frame::World
+        }
+    }
+}
+
+/// Runs the engine over the problem's grid.
+pub fn simulate(
+    problem: &Problem,
+    config: &EngineConfig,
+    out: &mut dyn Samples,
+) -> Result<Cost, SolveError> {
+    run(problem, config, Rates::Central, out)
+}
+
+/// Runs the engine over the problem's grid, reading the rates with `rates`.
+pub(super) fn run(
+    problem: &Problem,
+    config: &EngineConfig,
+    rates: Rates,
+    out: &mut dyn Samples,
+) -> Result<Cost, SolveError> {
+    let mut rig = build(problem, config);
+    let solver = SolverSpec::Engine(*config).id();
+    let how = Stepping {
+        solver: solver.as_str(),
+        dt_s: config.dt_s,
+        substeps: config.substeps,
+        rates,
+    };
+    neutral::run(&mut rig, problem, how, out)
+}
+
+use neutral::Rates;
 #[cfg(test)]
-use sampling::{Rates, observe, run};
+use neutral::observe;
 
 /// One engine step from `t` to `t_next`.
 fn step(rig: &mut Rig, p: &Params, t: f64, t_next: f64) {

@@ -14,12 +14,7 @@ const DT: f64 = 1e-3;
 
 /// The multibody chain at `initial`, with a fixed root (the solver's) or a kinematic one.
 fn chain(p: &Params, initial: State, kinematic_root: bool) -> Rig {
-    let config = EngineConfig {
-        dt_s: DT,
-        substeps: 4,
-        string: StringModel::Multibody,
-        precision: crate::spec::Precision::F64, // a label only; `Real` decides
-    };
+    let config = EngineConfig::rapier(StringModel::Multibody, crate::spec::Precision::F64, DT, 4);
     let gr = crate::model::Groups::new(p);
     let grid = crate::spec::TimeGrid {
         sample_s: DT,
@@ -186,6 +181,7 @@ fn prescribed_anchor_errors(seconds: f64) -> (f64, f64) {
         joint: None,
         string: StringModel::Multibody,
         anchor_frame: false,
+        fixed_anchor: false,
     };
     let samples = (seconds / 0.05).round() as usize;
     let grid = crate::spec::TimeGrid {
