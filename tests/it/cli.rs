@@ -223,6 +223,7 @@ fn engine_csv_carries_drift_and_the_rope_its_slack_flag() {
             "theta_dot",
             "phi_dot",
             "tension",
+            "energy_residual",
             "drift"
         ]
     );
@@ -236,11 +237,12 @@ fn engine_csv_carries_drift_and_the_rope_its_slack_flag() {
             "theta_dot",
             "phi_dot",
             "tension",
+            "energy_residual",
             "drift",
             "slack"
         ]
     );
-    assert!(rows.iter().all(|r| r[7] == 0.0 || r[7] == 1.0));
+    assert!(rows.iter().all(|r| r[8] == 0.0 || r[8] == 1.0));
     assert!(!folder.join("rk4.csv").exists());
 }
 

@@ -342,7 +342,7 @@ fn every_solver_looks_the_same_in_every_figure_and_the_animation() {
     // 13 solvers in timeseries and phase, 12 in errors, the diagnostics' own sets.
     assert!(seen > 40, "only {seen} legend entries checked");
     let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
-    for id in SolverId::all() {
+    for id in SolverId::all().filter(|id| id.is_built()) {
         let s = style::of(id);
         let entry = format!(
             "\"id\":\"{id}\",\"colour\":\"{}\",\"width\":{}",

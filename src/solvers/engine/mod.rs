@@ -14,6 +14,8 @@ mod box2d;
 mod mujoco;
 pub mod neutral;
 mod rapier;
+#[cfg(test)]
+mod synthetic;
 
 use super::{Cost, Problem, Samples, Solver};
 use crate::error::SolveError;
