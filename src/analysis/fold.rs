@@ -168,6 +168,8 @@ pub struct DiagnosticSummary {
     pub first_slack_s: Option<f64>,
     /// max |E - E0 - W|, J.
     pub max_abs_energy_residual_j: Option<f64>,
+    /// E - E0 - W at the last sample, J (signed: negative when energy was lost).
+    pub final_energy_residual_j: Option<f64>,
     /// max ||O1 O2| - l| of the engine, m.
     pub max_abs_drift_m: Option<f64>,
     /// The fraction of samples at which the engine's rope carried no force.
@@ -204,6 +206,7 @@ pub struct Fold<'a> {
     min_tension: Option<f64>,
     first_slack: Option<f64>,
     max_energy: Option<f64>,
+    last_energy: Option<f64>,
     max_drift: Option<f64>,
     slack: Option<usize>,
     keeper: Keeper,
@@ -219,7 +222,8 @@ pub struct Folded {
     /// The differences from the reference (over the reference's amplitudes); zero for the
     /// reference itself.
     pub error: ErrorMetrics,
-    /// The reference's states (only when folding the reference).
+    /// The solver's states: the reference's, or an engine's asked for with
+    /// [`Fold::keeping_states`].
     pub states: Option<Vec<State>>,
     /// Against the companion, over the companion's amplitudes.
     pub companion: Option<ErrorMetrics>,
@@ -258,11 +262,19 @@ impl<'a> Fold<'a> {
             min_tension: None,
             first_slack: None,
             max_energy: None,
+            last_energy: None,
             max_drift: None,
             slack: None,
             keeper: Keeper::new(n),
             tee,
         }
+    }
+
+    /// Also keeps the solver's states (32 B a sample), returned in [`Folded::states`]: an
+    /// engine's, for its partner of another engine to be compared with (`engines`).
+    pub fn keeping_states(mut self) -> Fold<'a> {
+        self.kept = Some(Vec::with_capacity(self.keeper.n));
+        self
     }
 
     /// Also compares every sample with `companion`.
@@ -281,6 +293,7 @@ impl<'a> Fold<'a> {
                 min_tension_n: self.min_tension,
                 first_slack_s: self.first_slack,
                 max_abs_energy_residual_j: self.max_energy,
+                final_energy_residual_j: self.last_energy,
                 max_abs_drift_m: self.max_drift,
                 slack_fraction: self.slack.map(|s| s as f64 / n as f64),
             },
@@ -332,6 +345,9 @@ impl Samples for Fold<'_> {
             }
         };
         max_abs(&mut self.max_energy, s.energy_residual);
+        if s.energy_residual.is_some() {
+            self.last_energy = s.energy_residual;
+        }
         max_abs(&mut self.max_drift, s.drift);
         if let Some(b) = s.slack {
             *self.slack.get_or_insert(0) += usize::from(b);

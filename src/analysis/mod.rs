@@ -9,6 +9,7 @@
 
 pub mod checks;
 pub mod convergence;
+pub mod engines;
 pub mod fold;
 pub mod metrics;
 mod prepare;
@@ -27,6 +28,7 @@ use crate::spec::{SolverId, SolverSpec};
 
 pub use checks::{CheckResult, CheckStatus};
 pub use convergence::{Convergence, Finding};
+pub use engines::{EnergyBudget, EnginePair, EngineRun, Engines};
 pub use fold::{DiagnosticSummary, Fold, Row, Shown};
 pub use metrics::{ErrorMetrics, QuantityError};
 pub use prepare::{Prepared, prepare};
@@ -178,6 +180,8 @@ pub struct Analysis {
     /// With a convergence study: the reference against itself at 100x tighter tolerances
     /// (max angle difference, rad), the yardstick's own accuracy.
     pub yardstick: Option<f64>,
+    /// The engines against each other, and each engine's energy budget.
+    pub engines: Engines,
 }
 
 impl Analysis {
@@ -198,6 +202,8 @@ struct TaskResult {
     error: ErrorMetrics,
     companion: Option<ErrorMetrics>,
     study: Option<Result<convergence::Measured, SolveError>>,
+    /// The states of an engine solver with a partner of another engine in the run.
+    states: Option<Vec<State>>,
 }
 
 /// Runs every selected solver and analyses the results; `on_solver` is called with each id
@@ -207,8 +213,9 @@ struct TaskResult {
 /// so the results are the same bytes as a sequential run.
 ///
 /// Memory does not grow with the number of samples beyond the reference's states (32 bytes a
-/// sample) and, per study in progress, one level's (see [`convergence::study`]): every other
-/// solver is folded as it runs.
+/// sample), those of each engine solver with a partner of another engine (the same, until the
+/// pairs are measured after the runs) and, per study in progress, one level's (see
+/// [`convergence::study`]): every other solver is folded as it runs.
 pub fn execute(
     prepared: Prepared,
     on_solver: &(dyn Fn(SolverId) + Sync),
@@ -238,10 +245,15 @@ pub fn execute(
             _ => None,
         });
     let sc = &prepared.scenario;
+    let ids: Vec<SolverId> = others.iter().map(SolverSpec::id).collect();
+    let partnered = engines::partnered(&ids);
     let task = |spec: &SolverSpec| -> Result<TaskResult, SolveError> {
         let id = spec.id();
         on_solver(id);
         let mut fold = reference.fold(spec, &problem, streams.open(id.as_str()));
+        if partnered.contains(&id) {
+            fold = fold.keeping_states();
+        }
         if let (SolverId::PaperOde, Some(printed)) = (id, printed) {
             fold = fold.with_companion(fold::Companion {
                 harmonics: crate::series::harmonics(printed, &sc.params, &sc.groups),
@@ -276,6 +288,7 @@ pub fn execute(
             error: f.error,
             companion: f.companion,
             study,
+            states: f.states.take(),
         })
     };
     // Dearest first, so that the longest does not start last: a study costs about 7 runs, an
@@ -314,6 +327,7 @@ pub fn execute(
     let mut failed = Vec::new();
     let mut compared: Vec<Compared> = Vec::with_capacity(others.len());
     let mut paper_ode_vs_printed = None;
+    let mut kept: Vec<(SolverId, Vec<State>)> = Vec::new();
     for (i, result) in results {
         let id = others[i].id();
         match result {
@@ -333,6 +347,9 @@ pub fn execute(
                 if id == SolverId::PaperOde {
                     paper_ode_vs_printed = r.companion;
                 }
+                if let Some(states) = r.states {
+                    kept.push((id, states));
+                }
                 compared.push(Compared {
                     run: r.run,
                     error: r.error,
@@ -348,6 +365,16 @@ pub fn execute(
     }
     let errors: Vec<(SolverId, ErrorMetrics)> =
         compared.iter().map(|c| (c.run.id(), c.error)).collect();
+    let engines = Engines::measure(
+        &prepared.scenario.params,
+        &prepared.initial,
+        prepared.scenario.time.duration_s(),
+        &reference.run.diagnostics,
+        &amplitudes,
+        &compared,
+        &kept,
+    );
+    drop(kept);
     let reference = reference.run;
     let mut all_warnings = prepared.warnings.clone();
     all_warnings.extend(
@@ -378,5 +405,6 @@ pub fn execute(
         warnings: all_warnings,
         checks,
         yardstick,
+        engines,
     })
 }
