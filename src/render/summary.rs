@@ -1,14 +1,16 @@
 //! summary.json: the scenario's inputs, derived groups, initial state (with the periodic
 //! orbit's Floquet multipliers), warnings, the evaluated checks, and per solver its settings,
 //! cost (steps, right-hand-side evaluations), diagnostics' summaries and its max-abs, RMS and
-//! relative difference against the reference. It depends on the scenario's content alone:
-//! wall times, the scenario's path and the command line go to `run.json` ([`run`]).
+//! relative difference against the reference, and the engines against each other. It depends
+//! on the scenario's content alone: wall times, the scenario's path and the command line go to
+//! `run.json` ([`run`]).
 
 use serde::Serialize;
 
 use super::Invocation;
 use crate::analysis::{
-    Analysis, CheckResult, Convergence, DiagnosticSummary, ErrorMetrics, SolverFailure, Warning,
+    Analysis, CheckResult, Convergence, DiagnosticSummary, Engines, ErrorMetrics, SolverFailure,
+    Warning,
 };
 use crate::model::{Groups, State};
 use crate::periodic::PeriodicOrbit;
@@ -28,6 +30,9 @@ struct Summary<'a> {
     solvers: Vec<SolverOut<'a>>,
     /// The solvers that failed (solver, t_s, message); empty when every one ran.
     failed: &'a [SolverFailure],
+    /// The engines against each other (pairs of different engines with one string model) and
+    /// each engine's energy budget over the oscillation energy E(0) - E_rest.
+    engines: &'a Engines,
 }
 
 #[derive(Serialize)]
@@ -114,6 +119,7 @@ fn summary(a: &Analysis) -> Summary<'_> {
         warnings: &a.warnings,
         checks: &a.checks,
         solvers,
+        engines: &a.engines,
     }
 }
 

@@ -12,6 +12,7 @@ mod convergence;
 mod corpus;
 mod docs;
 mod engine;
+mod engine_pairs;
 mod folders;
 mod goldens;
 mod helpers;

@@ -7,7 +7,8 @@
 use std::fmt::Write as _;
 
 use super::{
-    CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, shown, tables, verdict,
+    CONVERGENCE, NO_CHECKS, RELATIVE, SECTIONS, caption, check_table, engines, shown, tables,
+    verdict,
 };
 use crate::analysis::{Analysis, fold};
 use crate::render::{html_head, style, xml};
@@ -69,6 +70,25 @@ pub fn render(a: &Analysis, figures: &[(String, String)], data: &[String]) -> St
         xml(RELATIVE)
     );
     s.push_str(&tables::errors(a).html());
+    if shown(a, "engines") {
+        let _ = writeln!(
+            s,
+            "<h2 id=\"engines\">Engines against each other</h2>\n<p>{}</p>",
+            xml(engines::INTRO)
+        );
+        if let Some(t) = engines::table(&a.engines) {
+            s.push_str(&t.html());
+        }
+        s.push_str("<ul>\n");
+        for v in engines::sentences(&a.engines) {
+            let _ = writeln!(s, "<li>{}</li>", xml(&v));
+        }
+        s.push_str("</ul>\n");
+        if let Some(t) = engines::energy_table(&a.engines) {
+            let _ = writeln!(s, "<p>{}</p>", xml(engines::ENERGY));
+            s.push_str(&t.html());
+        }
+    }
     if let Some(t) = tables::convergence(a) {
         let _ = writeln!(
             s,

@@ -3,6 +3,7 @@
 //! animation is plain inline JavaScript; nothing is fetched from elsewhere) and the figures
 //! themselves. Every renderer here is pure and reads only the [`Analysis`].
 
+pub mod engines;
 mod figures;
 mod html;
 pub mod plot;
@@ -56,12 +57,13 @@ const CONVERGENCE: &str = "Every fixed-step solver rerun at dt/2, dt/4, ... (the
     differences between its levels do not shrink.";
 
 /// The sections, in order: (anchor, title).
-const SECTIONS: [(&str, &str); 10] = [
+const SECTIONS: [(&str, &str); 11] = [
     ("verdict", "Verdict"),
     ("errata", "The paper's errata, measured"),
     ("inputs", "Inputs and derived groups"),
     ("initial", "Initial state and solvers"),
     ("errors", "Errors against the reference"),
+    ("engines", "Engines against each other"),
     ("convergence", "Convergence"),
     ("cost", "Cost"),
     ("checks", "Checks"),
@@ -74,6 +76,9 @@ fn shown(a: &Analysis, anchor: &str) -> bool {
     match anchor {
         "convergence" => tables::convergence(a).is_some(),
         "errata" => !verdict::errata(a).is_empty(),
+        // Shown whenever an engine ran, if only to say it had no partner: a missing section
+        // would hide that the cross-check did not happen. Without engines it says nothing.
+        "engines" => !a.engines.solvers.is_empty(),
         _ => true,
     }
 }
@@ -151,6 +156,24 @@ fn markdown(a: &Analysis, figures: &[(String, String)], data: &[String]) -> Stri
     s.push_str(&tables::settings(a).markdown());
     let _ = write!(s, "\n## Errors against the reference\n\n{RELATIVE}\n\n");
     s.push_str(&tables::errors(a).markdown());
+    if shown(a, "engines") {
+        let _ = write!(
+            s,
+            "\n## Engines against each other\n\n{}\n\n",
+            engines::INTRO
+        );
+        if let Some(t) = engines::table(&a.engines) {
+            s.push_str(&t.markdown());
+            s.push('\n');
+        }
+        for v in engines::sentences(&a.engines) {
+            let _ = writeln!(s, "- {v}");
+        }
+        if let Some(t) = engines::energy_table(&a.engines) {
+            let _ = write!(s, "\n{}\n\n", engines::ENERGY);
+            s.push_str(&t.markdown());
+        }
+    }
     if let Some(t) = tables::convergence(a) {
         let _ = write!(s, "\n## Convergence\n\n{CONVERGENCE}\n\n");
         s.push_str(&t.markdown());
