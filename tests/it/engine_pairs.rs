@@ -262,6 +262,24 @@ fn an_out_of_line_rope_is_quoted_with_its_energy_and_its_witnesses() {
         s.contains(", where box2d-rope keeps its energy to 3.00e-8: a defect"),
         "{s}"
     );
+    // The same rule the other way: a rope does not witness for a rigid string then.
+    let rigid = EnginePair {
+        a: SolverId::RapierMultibody,
+        b: SolverId::MujocoRk4,
+        string: StringModel::Multibody,
+        difference: errors(4.3e-2, 1),
+    };
+    let s = pair_sentence(&e, &rigid);
+    assert!(
+        s.contains("where mujoco-rk4 and rapier-distance keep theirs to 2.00e-10 and 8.10e-4:"),
+        "{s}"
+    );
+    e.reference_taut = true;
+    let s = pair_sentence(&e, &rigid);
+    assert!(
+        s.contains("where mujoco-rk4, rapier-distance and box2d-rope keep theirs"),
+        "{s}"
+    );
     // On a moving anchor the residual holds the work estimate's error: not cited.
     e.anchor_fixed = false;
     let s = pair_sentence(&e, &pair);

@@ -19,7 +19,7 @@
 //!
 //! On a fixed anchor the out-of-line engine's energy budget is quoted, with every other engine
 //! that keeps its energy (within 1e-3 of the oscillation energy) as a witness; a rigid string
-//! witnesses for a rope only where the model's rope never goes slack.
+//! and a rope witness for each other only where the model's rope never goes slack.
 
 use crate::analysis::engines::{EnginePair, EngineRun, Engines};
 use crate::analysis::verdict::AGREES;
@@ -230,18 +230,15 @@ pub fn table(e: &Engines) -> Option<Table> {
     for pair in &e.pairs {
         let (a, b) = sides(e, pair);
         let max = |m: &ErrorMetrics, q| Cell::from(sig(m.get(q).max_abs));
-        let class = |m: &ErrorMetrics, q| {
-            Cell::with_class(sig(m.get(q).max_abs), Class::of(m.get(q).relative).name())
-        };
         t.row(vec![
             format!("{} / {}", a.id, b.id).into(),
             pair.string.to_string().into(),
             max(&pair.difference, Quantity::Theta),
             max(&pair.difference, Quantity::Phi),
-            class(&a.error, Quantity::Theta),
-            class(&a.error, Quantity::Phi),
-            class(&b.error, Quantity::Theta),
-            class(&b.error, Quantity::Phi),
+            max(&a.error, Quantity::Theta),
+            max(&a.error, Quantity::Phi),
+            max(&b.error, Quantity::Theta),
+            max(&b.error, Quantity::Phi),
         ]);
     }
     (!t.rows.is_empty()).then_some(t)
@@ -262,17 +259,12 @@ pub fn energy_table(e: &Engines) -> Option<Table> {
     ]);
     for r in &e.solvers {
         let Some(en) = r.energy else { continue };
-        let kept = if en.max_relative < ENERGY_KEPT {
-            "agrees"
-        } else {
-            "disagrees"
-        };
         t.row(vec![
             r.id.as_str().into(),
             r.model.string.to_string().into(),
             sig(en.final_j).into(),
             sig(en.final_relative).into(),
-            Cell::with_class(sig(en.max_relative), kept),
+            sig(en.max_relative).into(),
         ]);
     }
     (!t.rows.is_empty()).then_some(t)
@@ -353,9 +345,9 @@ fn energy(e: &Engines, x: &EngineRun, partner: &EngineRun) -> String {
     } else {
         format!(" (at most {} on the way)", sig(en.max_relative))
     };
-    // The partner first, then every other engine that keeps its energy; a rigid string
-    // witnesses for a rope only where the model's rope never goes slack (then the two are
-    // the same physics).
+    // The partner first, then every other engine that keeps its energy. A rope and a rigid
+    // string (distance, multibody) are the same physics only where the model's rope never
+    // goes slack: only there does one witness for the other.
     let witnesses: Vec<(SolverId, f64)> = std::iter::once(partner)
         .chain(
             e.solvers
@@ -363,9 +355,8 @@ fn energy(e: &Engines, x: &EngineRun, partner: &EngineRun) -> String {
                 .filter(|r| r.id != x.id && r.id != partner.id),
         )
         .filter(|r| {
-            x.model.string != StringModel::Rope
-                || r.model.string == StringModel::Rope
-                || e.reference_taut
+            let rope = |s: StringModel| s == StringModel::Rope;
+            rope(x.model.string) == rope(r.model.string) || e.reference_taut
         })
         .filter_map(|r| {
             let m = r.energy?.max_relative;
