@@ -3,6 +3,7 @@
 //! formulation, or the numbers of `docs/model.md`) with a named tolerance whose origin is
 //! stated beside it.
 
+mod box2d;
 mod browser;
 mod checks;
 mod claims;
