@@ -11,7 +11,7 @@ use quick_xml::reader::Reader;
 
 use solidpend::analysis;
 use solidpend::render::{style, tables};
-use solidpend::spec::{Quantity, SolverId};
+use solidpend::spec::{EngineName, Quantity, SolverId};
 
 use crate::helpers::shipped;
 
@@ -127,10 +127,10 @@ fn a_report_with_only_the_core_solvers() {
 fn slow_a_report_with_every_solver() {
     let dir = tempfile::tempdir().unwrap();
     let folder = run_into(dir.path(), "paper-h200", &[]);
-    // paper-h200 runs every solver this build knows.
-    // paper-h200 runs every solver this build knows in f64.
+    // paper-h200 runs every solver of the default build but rapier's f32 twins.
     let ids: Vec<&str> = SolverId::all()
         .filter(|id| !id.as_str().ends_with("-f32"))
+        .filter(|id| id.engine_model().is_none_or(|m| m.engine != EngineName::Mujoco))
         .map(SolverId::as_str)
         .collect();
     check_report(&folder, &ids);

@@ -135,6 +135,24 @@ pub fn paper_pair_sentence(angles: &[(Quantity, f64, f64, f64)]) -> String {
     }
 }
 
+/// Why a solver's levels stop converging: an f32-class engine's precision floor, said with
+/// its cause, or for any other solver the two possibilities.
+fn floor(id: SolverId) -> &'static str {
+    use crate::spec::{EngineName, Precision};
+    match id.engine_model() {
+        Some(m) if m.precision == Precision::F32 && m.engine == EngineName::Box2d => {
+            "its precision floor: Box2D keeps velocities, rotations, joint arms and impulses in \
+             single precision (only world positions are double), so its error stops at the \
+             rounding of those, about 1e-7 relative, however small dt"
+        }
+        Some(m) if m.precision == Precision::F32 => {
+            "its precision floor: this rapier2d build computes in single precision, whose \
+             rounding (about 1e-7 relative) stops the error falling however small dt"
+        }
+        _ => "a precision floor or chaos",
+    }
+}
+
 /// What a convergence study found, in one sentence with its numbers.
 pub fn convergence_sentence(id: SolverId, c: &Convergence) -> String {
     let (first, last) = (&c.levels[0], &c.levels[c.levels.len() - 1]);
@@ -181,12 +199,13 @@ pub fn convergence_sentence(id: SolverId, c: &Convergence) -> String {
         ),
         Finding::NoConvergence => format!(
             "{id} does not converge as dt falls: the differences between its levels do not \
-             shrink ({}), a precision floor or chaos ({span}).",
+             shrink ({}), {} ({span}).",
             c.differences
                 .iter()
                 .map(|d| sig(*d))
                 .collect::<Vec<_>>()
-                .join(", ")
+                .join(", "),
+            floor(id)
         ),
     }
 }
