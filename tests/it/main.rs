@@ -19,6 +19,7 @@ mod interrupts;
 mod layering;
 mod limits;
 mod model;
+mod mujoco;
 mod output;
 mod periodic;
 mod registry;
