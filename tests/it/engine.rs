@@ -371,8 +371,10 @@ fn engine_rates_are_read_at_the_same_instant_as_its_angles() {
         let omega_fast = a.scenario.groups.nu_fast * a.scenario.params.omega;
         // f64 engines only: in an f32-class engine (rapier -f32, Box2D) the angles carry
         // rounding noise, which the central difference divides by 2 dt (docs/box2d.md).
-        let f64_engines = engine_ids()
-            .filter(|id| id.engine_model().is_some_and(|m| m.precision == Precision::F64));
+        let f64_engines = engine_ids().filter(|id| {
+            id.engine_model()
+                .is_some_and(|m| m.precision == Precision::F64)
+        });
         for id in f64_engines {
             let Some(c) = a.find(id) else { continue };
             let e = &c.error;

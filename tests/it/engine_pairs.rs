@@ -13,7 +13,7 @@ use solidpend::analysis::verdict::{AGREES, DISAGREES};
 use solidpend::analysis::{self, ErrorMetrics, Finding, QuantityError};
 use solidpend::render::report::engines::{Judgement, judge, pair_sentence, sentences, worst};
 use solidpend::render::sig;
-use solidpend::spec::{Precision, SolverId, StringModel};
+use solidpend::spec::{Precision, Quantity, SolverId, StringModel};
 
 use crate::helpers::shipped;
 
@@ -289,26 +289,27 @@ fn an_out_of_line_rope_is_quoted_with_its_energy_and_its_witnesses() {
     );
 }
 
-/// fixed-anchor run for real: no pair among rapier's own ids, each engine's energy budget is
-/// its diagnostics over the closed-form oscillation energy, and rapier-distance standing in
-/// for the Box2D rope (until the lead merges it) makes the verdict blame rapier's rope.
+/// fixed-anchor run for real: rapier's ids are paired with Box2D's only (never with each
+/// other), each engine's energy budget is its diagnostics over the closed-form oscillation
+/// energy, and the rope pair's verdict blames rapier's rope, with Box2D's rope as the witness.
 #[test]
-fn fixed_anchor_blames_rapiers_rope_against_a_stand_in() {
-    let streams = analysis::Collect::default();
+fn fixed_anchor_blames_rapiers_rope_against_box2ds() {
     let a = analysis::execute(
         analysis::prepare(shipped("fixed-anchor"), None).unwrap(),
         &|_| {},
-        &streams,
+        &analysis::Nowhere,
     )
     .unwrap();
     let e = &a.engines;
     assert!(e.anchor_fixed && e.reference_taut, "{e:?}");
-    assert!(
-        e.pairs.is_empty(),
-        "rapier's ids are never paired: {:?}",
-        e.pairs
+    let pairs: Vec<_> = e.pairs.iter().map(|p| (p.a, p.b)).collect();
+    assert_eq!(
+        pairs,
+        [
+            (SolverId::RapierDistance, SolverId::Box2dDistance),
+            (SolverId::RapierRope, SolverId::Box2dRope)
+        ]
     );
-    assert!(sentences(e)[0].starts_with("No two engines with the same string model ran here"));
     // E(0) - E_rest = m g (l (1 - cos theta0) + h (1 - cos phi0)): the body starts at rest
     // (theta' = phi' = 0) on a fixed anchor, so only the potential energy above rest counts.
     let p = &a.scenario.params;
@@ -337,29 +338,25 @@ fn fixed_anchor_blames_rapiers_rope_against_a_stand_in() {
         );
         assert!(en.final_j.abs() <= en.max_abs_j);
     }
-    // The stand-in pair, from the two trajectories the run streamed.
-    let states = |id: SolverId| streams.trajectory(id.as_str()).unwrap().states;
-    let (rope, distance) = (SolverId::RapierRope, SolverId::RapierDistance);
-    let pair = EnginePair::measure(
-        rope,
-        &states(rope),
-        distance,
-        &states(distance),
-        &a.amplitudes,
+    let (rope, witness) = (SolverId::RapierRope, SolverId::Box2dRope);
+    let pair = e.pairs.iter().find(|p| p.a == rope).unwrap();
+    // The pair differs as rapier's rope does from the model: 0.373 rad in theta (measured),
+    // since Box2D's rope stays within 9e-4 rad of it.
+    assert!(
+        pair.difference.get(Quantity::Theta).max_abs > 0.3,
+        "{pair:?}"
     );
-    let mut e = e.clone();
-    e.pairs = vec![pair.clone()];
     assert_eq!(
-        judge(&e, &pair),
+        judge(e, pair),
         Judgement::OutOfLine {
             out: rope,
             defect: true
         }
     );
-    let s = pair_sentence(&e, &pair);
+    let s = pair_sentence(e, pair);
     let en = e.find(rope).unwrap().energy.unwrap();
-    // Measured: the rope loses 0.147 of its oscillation energy (0.0789 J of 0.537 J) over
-    // 60 s; rapier-distance keeps its own to 8.1e-4. The sentence must say both as measured.
+    // Measured: rapier's rope loses 0.147 of its oscillation energy (0.0789 J of 0.537 J) over
+    // 60 s; Box2D's rope keeps its own to 9.6e-4. The sentence must say both as measured.
     assert!(en.final_relative < -0.1, "{en:?}");
     assert!(
         s.contains(&format!(
@@ -368,15 +365,10 @@ fn fixed_anchor_blames_rapiers_rope_against_a_stand_in() {
         )),
         "{s}"
     );
-    let kept = e.find(distance).unwrap().energy.unwrap().max_relative;
+    let kept = e.find(witness).unwrap().energy.unwrap().max_relative;
     assert!(kept < 1e-3, "{kept}");
-    assert!(
-        s.contains(&format!(
-            "rapier-distance keeps its energy to {}",
-            sig(kept)
-        )),
-        "{s}"
-    );
+    assert!(s.contains("where box2d-rope, "), "{s}");
+    assert!(s.contains(&sig(kept)), "{s}");
     assert!(
         s.ends_with("a defect of rapier's rope, not of the model."),
         "{s}"

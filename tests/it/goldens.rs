@@ -87,48 +87,111 @@ fn difference(golden: &str, fresh: &str) -> Option<String> {
     (a.len() != b.len()).then(|| format!("{} tokens committed, {} fresh", a.len(), b.len()))
 }
 
+/// Renders `a` and compares every file with the committed folder `root/name`, which must hold
+/// exactly the rendered files.
+fn assert_regenerates(root: &Path, name: &str, a: &solidpend::analysis::Analysis) {
+    let files: Vec<(String, Vec<u8>)> = render::scenario_files(a, &Invocation::default())
+        .into_iter()
+        .filter(|(f, _)| committed(f))
+        .collect();
+    assert_marker(&root.join(name), Kind::RunReport);
+    let mut on_disk: Vec<String> = std::fs::read_dir(root.join(name))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| committed(f))
+        .collect();
+    on_disk.sort();
+    let mut rendered: Vec<String> = files.iter().map(|(f, _)| f.clone()).collect();
+    rendered.sort();
+    assert_eq!(
+        on_disk,
+        rendered,
+        "{}/{name}: the committed files are stale",
+        root.display()
+    );
+    for (file, bytes) in &files {
+        let golden = std::fs::read_to_string(root.join(name).join(file)).unwrap();
+        let fresh = std::str::from_utf8(bytes).unwrap();
+        if let Some(d) = difference(&golden, fresh) {
+            panic!(
+                "{}/{name}/{file} does not regenerate ({d}); if the change is meant, \
+                 regenerate with the command in reports/README.md",
+                root.display()
+            );
+        }
+    }
+}
+
+/// The index across `analyses`, which the run command writes beside their folders in `root`.
+fn assert_index_regenerates(root: &Path, analyses: &[&solidpend::analysis::Analysis]) {
+    for (file, bytes) in render::index::render(analyses) {
+        let golden = std::fs::read_to_string(root.join(&file)).unwrap();
+        if let Some(d) = difference(&golden, std::str::from_utf8(&bytes).unwrap()) {
+            panic!("{}/{file} does not regenerate ({d})", root.display());
+        }
+    }
+}
+
 #[test]
 fn slow_committed_reports_regenerate_byte_for_byte() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports");
     let mut analyses = Vec::new();
     for name in SHIPPED_REPORTS {
         let a = shipped_analysis(name);
-        let files: Vec<(String, Vec<u8>)> = render::scenario_files(a, &Invocation::default())
-            .into_iter()
-            .filter(|(f, _)| committed(f))
-            .collect();
-        assert_marker(&root.join(name), Kind::RunReport);
-        let mut on_disk: Vec<String> = std::fs::read_dir(root.join(name))
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|f| committed(f))
-            .collect();
-        on_disk.sort();
-        let mut rendered: Vec<String> = files.iter().map(|(f, _)| f.clone()).collect();
-        rendered.sort();
-        assert_eq!(
-            on_disk, rendered,
-            "reports/{name}: the committed files are stale"
-        );
-        for (file, bytes) in &files {
-            let golden = std::fs::read_to_string(root.join(name).join(file)).unwrap();
-            let fresh = std::str::from_utf8(bytes).unwrap();
-            if let Some(d) = difference(&golden, fresh) {
-                panic!(
-                    "reports/{name}/{file} does not regenerate ({d}); if the change is meant, \
-                     regenerate with the command in reports/README.md"
-                );
-            }
-        }
+        assert_regenerates(&root, name, a);
         analyses.push(a);
     }
-    // The index across them, which the same command writes beside their folders.
-    for (file, bytes) in render::index::render(&analyses) {
-        let golden = std::fs::read_to_string(root.join(&file)).unwrap();
-        if let Some(d) = difference(&golden, std::str::from_utf8(&bytes).unwrap()) {
-            panic!("reports/{file} does not regenerate ({d})");
-        }
+    assert_index_regenerates(&root, &analyses);
+}
+
+/// The MuJoCo scenarios' committed reports, a golden of their own under reports/mujoco/ so that
+/// the default build's stay as they are (`cargo run --release --features mujoco -- run
+/// scenarios/mujoco/*.toml --out reports/mujoco`).
+#[cfg(feature = "mujoco")]
+#[test]
+fn slow_committed_mujoco_reports_regenerate_byte_for_byte() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/mujoco");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/mujoco");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    let analyses: Vec<_> = files
+        .iter()
+        .map(|f| {
+            let sc = solidpend::scenario::Scenario::load(f).unwrap();
+            let prepared = solidpend::analysis::prepare(sc, None).unwrap();
+            solidpend::analysis::execute(prepared, &|_| {}, &solidpend::analysis::Nowhere).unwrap()
+        })
+        .collect();
+    for a in &analyses {
+        assert_regenerates(&root, &a.scenario.name, a);
     }
+    assert_index_regenerates(&root, &analyses.iter().collect::<Vec<_>>());
+}
+
+#[test]
+fn the_mujoco_scenarios_are_their_base_scenarios_physics() {
+    // scenarios/mujoco/X.toml is X.toml with MuJoCo added: the same g, string, body, anchor,
+    // initial state and time grid, so its report compares the engines on the same problem.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let table =
+        |p: &Path| -> toml::Table { toml::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    let mut seen = 0;
+    for entry in std::fs::read_dir(root.join("mujoco")).unwrap() {
+        let path = entry.unwrap().path();
+        let ours = table(&path);
+        let base = table(&root.join(path.file_name().unwrap()));
+        for key in ["g", "string", "body", "anchor", "initial", "time"] {
+            assert_eq!(ours.get(key), base.get(key), "{}: [{key}]", path.display());
+        }
+        let solvers = ours["solvers"].as_table().unwrap();
+        assert!(solvers.contains_key("mujoco"), "{}", path.display());
+        seen += 1;
+    }
+    assert_eq!(seen, 4);
 }
 
 #[test]

@@ -130,7 +130,10 @@ fn slow_a_report_with_every_solver() {
     // paper-h200 runs every solver of the default build but rapier's f32 twins.
     let ids: Vec<&str> = SolverId::all()
         .filter(|id| !id.as_str().ends_with("-f32"))
-        .filter(|id| id.engine_model().is_none_or(|m| m.engine != EngineName::Mujoco))
+        .filter(|id| {
+            id.engine_model()
+                .is_none_or(|m| m.engine != EngineName::Mujoco)
+        })
         .map(SolverId::as_str)
         .collect();
     check_report(&folder, &ids);
