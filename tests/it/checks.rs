@@ -190,8 +190,19 @@ fn check_fails_a_bound_wider_than_the_amplitude_and_says_what_to_write() {
 /// each measured value sits strictly inside its bound.
 #[test]
 fn slow_every_shipped_bound_can_fail() {
+    assert_bounds_can_fail(crate::helpers::shipped_analyses());
+}
+
+/// The same for the MuJoCo scenarios (`scenarios/mujoco/`, the `mujoco` feature's).
+#[cfg(feature = "mujoco")]
+#[test]
+fn slow_every_shipped_mujoco_bound_can_fail() {
+    assert_bounds_can_fail(crate::helpers::mujoco_analyses());
+}
+
+fn assert_bounds_can_fail(analyses: &[(String, solidpend::analysis::Analysis)]) {
     let mut problems = Vec::new();
-    for (name, a) in crate::helpers::shipped_analyses() {
+    for (name, a) in analyses {
         for r in &a.checks {
             let b = &r.bound;
             let what = format!(

@@ -184,13 +184,23 @@ fn check_one(s: &str, j: Judgement, a: &EngineRun, b: &EngineRun, d: f64) -> boo
         let crosses = [AGREES, DISAGREES].iter().any(|&t| ex >= t && ep < t);
         let floor =
             x.model.precision == Precision::F32 && x.finding == Some(Finding::NoConvergence);
-        let expected = crosses && d >= AGREES && !floor;
+        let converges = matches!(x.finding, Some(Finding::ToExact { .. }));
+        let expected = crosses && d >= AGREES && !floor && !converges;
+        // One that converges to the exact equations is discretisation error, said so.
+        if crosses && d >= AGREES && converges {
+            assert!(
+                s.contains(&format!("{} is further from the model", x.id))
+                    && s.contains("discretisation error, which a smaller dt closes"),
+                "{ctx}"
+            );
+        }
         let out = s.contains(&format!("{} is out of line", x.id));
         assert_eq!(out, expected, "{}: {ctx}", x.id);
         named |= out;
         let defect = s.contains(&format!("a defect of {}'s", x.model.engine));
         // A defect only of the out-of-line engine, and not of an f32 one no study measured.
-        let undetermined = x.model.precision == Precision::F32 && x.finding.is_none();
+        let undetermined = (x.model.precision == Precision::F32 && x.finding.is_none())
+            || (x.model.precision == Precision::F64 && x.finding == Some(Finding::NoConvergence));
         assert_eq!(defect, expected && !undetermined, "{}: {ctx}", x.id);
         // Never blames an engine that agrees with the reference.
         if ex < AGREES {

@@ -150,26 +150,12 @@ fn slow_committed_reports_regenerate_byte_for_byte() {
 #[cfg(feature = "mujoco")]
 #[test]
 fn slow_committed_mujoco_reports_regenerate_byte_for_byte() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/mujoco");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/mujoco");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    let analyses: Vec<_> = files
-        .iter()
-        .map(|f| {
-            let sc = solidpend::scenario::Scenario::load(f).unwrap();
-            let prepared = solidpend::analysis::prepare(sc, None).unwrap();
-            solidpend::analysis::execute(prepared, &|_| {}, &solidpend::analysis::Nowhere).unwrap()
-        })
-        .collect();
-    for a in &analyses {
-        assert_regenerates(&root, &a.scenario.name, a);
+    let analyses = crate::helpers::mujoco_analyses();
+    for (name, a) in analyses {
+        assert_regenerates(&root, name, a);
     }
-    assert_index_regenerates(&root, &analyses.iter().collect::<Vec<_>>());
+    assert_index_regenerates(&root, &analyses.iter().map(|(_, a)| a).collect::<Vec<_>>());
 }
 
 #[test]

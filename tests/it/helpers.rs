@@ -47,6 +47,33 @@ pub fn shipped_analyses() -> &'static [(String, Analysis)] {
 }
 
 /// The analysis of the shipped scenario `name`, from [`shipped_analyses`].
+/// Every `scenarios/mujoco/*.toml` analysed, in file order, as (scenario name, analysis);
+/// computed once, like [`shipped_analyses`].
+#[cfg(feature = "mujoco")]
+pub fn mujoco_analyses() -> &'static [(String, Analysis)] {
+    static ALL: OnceLock<Vec<(String, Analysis)>> = OnceLock::new();
+    ALL.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/mujoco");
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        files
+            .iter()
+            .map(|f| {
+                let sc = Scenario::load(f).unwrap_or_else(|e| panic!("{e}"));
+                let prepared = solidpend::analysis::prepare(sc, None).unwrap();
+                let a =
+                    solidpend::analysis::execute(prepared, &|_| {}, &solidpend::analysis::Nowhere)
+                        .unwrap();
+                (a.scenario.name.clone(), a)
+            })
+            .collect()
+    })
+}
+
 pub fn shipped_analysis(name: &str) -> &'static Analysis {
     shipped_analyses()
         .iter()

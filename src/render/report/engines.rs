@@ -48,7 +48,7 @@ pub const ENERGY: &str = "The anchor is fixed, so the energy is an invariant of 
     an engine keeps its energy below 1e-3 of it.";
 
 /// How one pair is judged (see the module's documentation).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Judgement {
     /// They agree with each other and with the model.
     ModelHolds,
@@ -57,11 +57,15 @@ pub enum Judgement {
     /// They agree with each other, on either side of a threshold against the model.
     WithinEachOther,
     /// `out` is a class further from the model than its partner, and the two do not agree;
-    /// `defect` is false for an f32-class engine without a convergence study.
+    /// `defect` is false for an f32-class engine without a convergence study and for an f64
+    /// one whose study does not converge (a flaw, or a step far too coarse).
     OutOfLine { out: SolverId, defect: bool },
     /// `out` is further from the model, but it is f32-class and does not converge as dt
     /// falls: its precision floor.
     Floor { out: SolverId },
+    /// `out` is further from the model, but its convergence study finds it converging to the
+    /// exact equations at `order`: its step's discretisation error, not a defect.
+    Discretisation { out: SolverId, order: f64 },
     /// They do not agree with each other, and are in the same class against the model.
     NeitherSingledOut,
 }
@@ -112,11 +116,14 @@ pub fn judge(e: &Engines, pair: &EnginePair) -> Judgement {
     }
     let out = if ra > rb { a } else { b };
     match (out.model.precision, out.finding) {
+        (_, Some(Finding::ToExact { order })) => Judgement::Discretisation { out: out.id, order },
         (Precision::F32, Some(Finding::NoConvergence)) => Judgement::Floor { out: out.id },
-        (Precision::F32, None) => Judgement::OutOfLine {
-            out: out.id,
-            defect: false,
-        },
+        (Precision::F32, None) | (Precision::F64, Some(Finding::NoConvergence)) => {
+            Judgement::OutOfLine {
+                out: out.id,
+                defect: false,
+            }
+        }
         _ => Judgement::OutOfLine {
             out: out.id,
             defect: true,
@@ -166,6 +173,18 @@ pub fn pair_sentence(e: &Engines, pair: &EnginePair) -> String {
             let engine = x.model.engine;
             let tail = if defect {
                 format!("a defect of {engine}'s {}, not of the model", part(string))
+            } else if x.model.precision == Precision::F64 {
+                // Its levels do not converge either: a flaw, or a step so coarse for this run
+                // that even dt/4 leaves the error saturated (MuJoCo's Euler on fixed-anchor
+                // loses 0.164, 0.0245, 0.00255 J at dt 1e-3, 1e-4, 1e-5 s: first order).
+                format!(
+                    "its levels do not converge over the convergence study either, so this \
+                     report cannot tell a flaw of {engine}'s {} from a step too coarse for this \
+                     run; the model is not at fault, since {}, with the same string model, is \
+                     closer to it",
+                    part(string),
+                    p.id
+                )
             } else {
                 format!(
                     "{} is f32-class and no convergence study ran, so this report cannot tell \
@@ -182,6 +201,20 @@ pub fn pair_sentence(e: &Engines, pair: &EnginePair) -> String {
                 off(x),
                 short(p),
                 energy(e, x, p)
+            )
+        }
+        Judgement::Discretisation { out, order } => {
+            let (x, p) = if out == a.id { (a, b) } else { (b, a) };
+            format!(
+                "{} is further from the model than {} ({}, {}; {diff}), but it converges to the \
+                 exact equations at order {order:.2} as dt falls: its step's discretisation \
+                 error, which a smaller dt closes; neither {}'s {} nor the model is at fault.",
+                x.id,
+                p.id,
+                off(x),
+                off(p),
+                x.model.engine,
+                part(string)
             )
         }
         Judgement::Floor { out } => {
