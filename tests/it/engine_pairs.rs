@@ -11,7 +11,7 @@ use solidpend::analysis::engines::{
 };
 use solidpend::analysis::verdict::{AGREES, DISAGREES};
 use solidpend::analysis::{self, ErrorMetrics, Finding, QuantityError};
-use solidpend::render::report::engines::{Judgement, judge, pair_sentence, sentences, worst};
+use solidpend::render::report::engines::{Judgement, judge, pair_sentence, worst};
 use solidpend::render::sig;
 use solidpend::spec::{Precision, Quantity, SolverId, StringModel};
 
