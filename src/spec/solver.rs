@@ -153,12 +153,6 @@ impl SolverId {
         SolverId::all().find(|id| id.kind() == SolverKind::Engine(model))
     }
 
-    /// Whether this build can run the id: MuJoCo's need the cargo feature `mujoco`.
-    pub fn is_built(self) -> bool {
-        cfg!(feature = "mujoco")
-            || !matches!(self.engine_model(), Some(m) if m.engine == EngineName::Mujoco)
-    }
-
     /// The engine formulation of an engine id.
     pub fn engine_model(self) -> Option<EngineModel> {
         match self.kind() {

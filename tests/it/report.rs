@@ -345,7 +345,11 @@ fn every_solver_looks_the_same_in_every_figure_and_the_animation() {
     // 13 solvers in timeseries and phase, 12 in errors, the diagnostics' own sets.
     assert!(seen > 40, "only {seen} legend entries checked");
     let html = std::fs::read_to_string(folder.join("report.html")).unwrap();
-    for id in SolverId::all().filter(|id| id.is_built()) {
+    // paper-h50 runs every solver but MuJoCo's (which have their own scenarios).
+    for id in SolverId::all().filter(|id| {
+        id.engine_model()
+            .is_none_or(|m| m.engine != EngineName::Mujoco)
+    }) {
         let s = style::of(id);
         let entry = format!(
             "\"id\":\"{id}\",\"colour\":\"{}\",\"width\":{}",
