@@ -82,6 +82,12 @@ pub fn settings(a: &Analysis) -> Table {
                         "dt {:e} s, {} integrator, generalized coordinates",
                         c.dt_s, c.integrator
                     ),
+                    // `double-precision` Box2D: f64 world positions, everything else f32.
+                    crate::spec::EngineName::Box2d => format!(
+                        "dt {:e} s, {} substeps, {} string, f32 velocities and rotations \
+                         (f64 positions)",
+                        c.dt_s, c.substeps, c.string
+                    ),
                     _ => format!(
                         "dt {:e} s, {} substeps, {} string, {} precision",
                         c.dt_s, c.substeps, c.string, c.precision
