@@ -6,15 +6,13 @@
 //! measured value (stated beside it) by the suite's rule: about 10x the measured error for an
 //! agreement, below the quantity's amplitude; a band around a measured ratio.
 
-use solidpend::analysis;
-use solidpend::scenario::Scenario;
-use solidpend::solvers::{self, Problem, Trajectory};
+use solidpend::solvers::Trajectory;
 use solidpend::spec::{
     EngineConfig, EngineModel, EngineName, Integrator, Precision, SolverSpec, StringModel,
-    TimeGrid, Tolerances,
+    Tolerances,
 };
 
-use crate::helpers::shipped;
+use crate::helpers::{runs, shipped};
 
 const REFERENCE: SolverSpec = SolverSpec::Reference(Tolerances {
     rtol: 1e-12,
@@ -31,28 +29,6 @@ fn box2d(string: StringModel, dt_s: f64, substeps: usize) -> SolverSpec {
         integrator: Integrator::Euler,
     };
     SolverSpec::Engine(EngineConfig::new(model, dt_s, substeps))
-}
-
-/// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
-/// `sample` s (a whole multiple of every dt used).
-fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) -> Vec<Trajectory> {
-    let initial = analysis::prepare(scenario.clone(), Some(&[]))
-        .unwrap()
-        .initial;
-    let problem = Problem {
-        params: &scenario.params,
-        groups: &scenario.groups,
-        body: &scenario.body,
-        initial,
-        grid: TimeGrid {
-            sample_s: sample,
-            n_intervals: (seconds / sample).round() as usize,
-        },
-    };
-    specs
-        .iter()
-        .map(|s| solvers::run(s, &problem).unwrap())
-        .collect()
 }
 
 /// max over samples of |theta| and |phi| errors, rad.

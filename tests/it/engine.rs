@@ -8,12 +8,12 @@ use solidpend::analysis;
 use solidpend::analysis::metrics;
 use solidpend::model::diagnostics;
 use solidpend::scenario::Scenario;
-use solidpend::solvers::{self, Problem, Trajectory};
+use solidpend::solvers::Trajectory;
 use solidpend::spec::{
-    EngineConfig, Precision, Quantity, SolverId, SolverSpec, StringModel, TimeGrid, Tolerances,
+    EngineConfig, Precision, Quantity, SolverId, SolverSpec, StringModel, Tolerances,
 };
 
-use crate::helpers::shipped;
+use crate::helpers::{runs, shipped};
 
 const REFERENCE: SolverSpec = SolverSpec::Reference(Tolerances {
     rtol: 1e-12,
@@ -22,28 +22,6 @@ const REFERENCE: SolverSpec = SolverSpec::Reference(Tolerances {
 
 fn engine(dt_s: f64, string: StringModel, precision: Precision) -> SolverSpec {
     SolverSpec::Engine(EngineConfig::rapier(string, precision, dt_s, 4))
-}
-
-/// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
-/// `sample` s (a whole multiple of every dt used), reference first.
-fn runs(scenario: &Scenario, seconds: f64, sample: f64, specs: &[SolverSpec]) -> Vec<Trajectory> {
-    let initial = analysis::prepare(scenario.clone(), Some(&[]))
-        .unwrap()
-        .initial;
-    let problem = Problem {
-        params: &scenario.params,
-        groups: &scenario.groups,
-        body: &scenario.body,
-        initial,
-        grid: TimeGrid {
-            sample_s: sample,
-            n_intervals: (seconds / sample).round() as usize,
-        },
-    };
-    specs
-        .iter()
-        .map(|s| solvers::run(s, &problem).unwrap())
-        .collect()
 }
 
 /// max over samples of the larger of |theta| and |phi| errors.

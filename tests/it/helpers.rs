@@ -113,3 +113,30 @@ pub fn sample_states() -> Vec<(f64, [f64; 4])> {
         })
         .collect()
 }
+
+/// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
+/// `sample` s (a whole multiple of every dt used), each kept whole.
+pub fn runs(
+    scenario: &Scenario,
+    seconds: f64,
+    sample: f64,
+    specs: &[solidpend::spec::SolverSpec],
+) -> Vec<solidpend::solvers::Trajectory> {
+    let initial = solidpend::analysis::prepare(scenario.clone(), Some(&[]))
+        .unwrap()
+        .initial;
+    let problem = solidpend::solvers::Problem {
+        params: &scenario.params,
+        groups: &scenario.groups,
+        body: &scenario.body,
+        initial,
+        grid: solidpend::spec::TimeGrid {
+            sample_s: sample,
+            n_intervals: (seconds / sample).round() as usize,
+        },
+    };
+    specs
+        .iter()
+        .map(|s| solidpend::solvers::run(s, &problem).unwrap())
+        .collect()
+}

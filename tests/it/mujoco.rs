@@ -7,13 +7,11 @@
 
 #[cfg(feature = "mujoco")]
 mod with_feature {
-    use solidpend::analysis;
     use solidpend::model::diagnostics;
-    use solidpend::scenario::Scenario;
-    use solidpend::solvers::{self, Problem, Trajectory};
-    use solidpend::spec::{EngineConfig, SolverId, SolverSpec, TimeGrid, Tolerances};
+    use solidpend::solvers::Trajectory;
+    use solidpend::spec::{EngineConfig, SolverId, SolverSpec, Tolerances};
 
-    use crate::helpers::shipped;
+    use crate::helpers::{runs, shipped};
 
     /// The reference at rtol 1e-14: at the default 1e-12 the reference is itself about 1e-12
     /// off over 20 s of moderate, more than mujoco-rk4's error at dt/4 (notes: 8.6e-13).
@@ -25,33 +23,6 @@ mod with_feature {
     fn mujoco(id: SolverId, dt_s: f64) -> SolverSpec {
         let model = id.engine_model().expect("an engine id");
         SolverSpec::Engine(EngineConfig::new(model, dt_s, 1))
-    }
-
-    /// Runs `specs` on `scenario` from its own initial state over `seconds`, sampled every
-    /// `sample` s (a whole multiple of every dt used).
-    fn runs(
-        scenario: &Scenario,
-        seconds: f64,
-        sample: f64,
-        specs: &[SolverSpec],
-    ) -> Vec<Trajectory> {
-        let initial = analysis::prepare(scenario.clone(), Some(&[]))
-            .unwrap()
-            .initial;
-        let problem = Problem {
-            params: &scenario.params,
-            groups: &scenario.groups,
-            body: &scenario.body,
-            initial,
-            grid: TimeGrid {
-                sample_s: sample,
-                n_intervals: (seconds / sample).round() as usize,
-            },
-        };
-        specs
-            .iter()
-            .map(|s| solvers::run(s, &problem).unwrap())
-            .collect()
     }
 
     /// max over samples of |a[i] - b[i]| for state component `i` (0 theta, 1 phi, 2

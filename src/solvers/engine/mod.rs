@@ -10,6 +10,8 @@
 //! engine crate.
 
 mod box2d;
+#[cfg(test)]
+mod cases;
 #[cfg(feature = "mujoco")]
 mod mujoco;
 pub mod neutral;

@@ -328,16 +328,7 @@ mod tests {
         Rig::new(p, x, &config).unwrap()
     }
 
-    const MODERATE: Params = Params {
-        g: 9.81,
-        l: 1.0,
-        h: 2.0,
-        m: 2.0,
-        j: 0.5,
-        a: 0.1,
-        b: 0.08,
-        omega: 2.0,
-    };
+    use crate::solvers::engine::cases::MODERATE;
 
     #[test]
     fn the_reading_is_mujocos_own_kinematics() {

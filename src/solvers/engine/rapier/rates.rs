@@ -5,78 +5,26 @@
 //! engine settings (dt 1e-3 s, 4 substeps), for every formulation, in this precision.
 
 use super::*;
-use crate::solvers::Trajectory;
-use crate::spec::{Precision, SolverSpec, TimeGrid, Tolerances};
-
-/// (name, params, initial state, duration in s).
-fn cases() -> Vec<(&'static str, Params, State, f64)> {
-    let w = 0.7004;
-    let paper = Params {
-        g: 9.81,
-        l: 1.0,
-        h: 200.0,
-        m: 10.0,
-        j: 10.0 * 200.0 * 200.0 / 3.0,
-        a: 0.5,
-        b: 0.4,
-        omega: w,
-    };
-    let moderate = Params {
-        g: 9.81,
-        l: 1.0,
-        h: 2.0,
-        m: 2.0,
-        j: 0.5,
-        a: 0.1,
-        b: 0.08,
-        omega: 2.0,
-    };
-    // paper-h200's periodic orbit at t = 0 (docs/model.md, d/dtau times w).
-    let orbit = [0.0, 0.0, 4.6451300e-3 * w, -2.0466479e-3 * w];
-    vec![
-        ("paper-h200", paper, orbit, 90.0),
-        ("moderate", moderate, [0.05, 0.05, 0.0, 0.0], 60.0),
-    ]
-}
+use crate::solvers::engine::cases::{max_errors, rate_cases};
+use crate::spec::Precision;
 
 /// max |engine - reference| over the samples: [theta, phi, theta_dot, phi_dot].
 fn errors(p: &Params, x0: State, seconds: f64, string: StringModel, rates: Rates) -> [f64; 4] {
-    let gr = crate::model::Groups::new(p);
-    let grid = TimeGrid {
-        sample_s: 0.05,
-        n_intervals: (seconds / 0.05).round() as usize,
-    };
-    let problem = Problem {
-        params: p,
-        groups: &gr,
-        body: &Body::MassProperties,
-        initial: x0,
-        grid,
-    };
-    let reference = crate::solvers::run(
-        &SolverSpec::Reference(Tolerances {
-            rtol: 1e-12,
-            atol: 1e-14,
-        }),
-        &problem,
-    )
-    .unwrap();
-    let config = EngineConfig::rapier(string, Precision::F64, 1e-3, 4);
-    let mut engine = Trajectory::default();
-    run(&problem, &config, rates, &mut engine).unwrap();
-    std::array::from_fn(|q| {
-        engine
-            .states
-            .iter()
-            .zip(&reference.states)
-            .fold(0.0_f64, |m, (a, b)| m.max((a[q] - b[q]).abs()))
+    max_errors(p, x0, seconds, |problem, out| {
+        run(
+            problem,
+            &EngineConfig::rapier(string, Precision::F64, 1e-3, 4),
+            rates,
+            out,
+        )
+        .unwrap();
     })
 }
 
 #[test]
 fn slow_central_differences_give_the_rates_at_the_sample_instant() {
     let f64_build = std::mem::size_of::<Real>() == 8;
-    for (name, p, x0, seconds) in cases() {
+    for (name, p, x0, seconds) in rate_cases() {
         for string in [
             StringModel::Distance,
             StringModel::Rope,
