@@ -142,6 +142,21 @@ pub fn pair_sentence(e: &Engines, pair: &EnginePair) -> String {
         format!("{} is {} off the model in {q}", r.id, sig(rel))
     };
     let errs = format!("{}, {}", off(a), off(b));
+    // An engine further from the model than its partner for a reason that is neither its
+    // string's fault nor the model's.
+    let further = |out: SolverId, reason: &str| {
+        let (x, p) = if out == a.id { (a, b) } else { (b, a) };
+        format!(
+            "{} is further from the model than {} ({}, {}; {diff}), but {reason}; neither {}'s \
+             {} nor the model is at fault.",
+            x.id,
+            p.id,
+            off(x),
+            off(p),
+            x.model.engine,
+            part(string)
+        )
+    };
     match judge(e, pair) {
         Judgement::ModelHolds => format!(
             "{} and {} ({string}) agree with each other ({diff}) and with the model ({errs}): \
@@ -203,34 +218,18 @@ pub fn pair_sentence(e: &Engines, pair: &EnginePair) -> String {
                 energy(e, x, p)
             )
         }
-        Judgement::Discretisation { out, order } => {
-            let (x, p) = if out == a.id { (a, b) } else { (b, a) };
-            format!(
-                "{} is further from the model than {} ({}, {}; {diff}), but it converges to the \
-                 exact equations at order {order:.2} as dt falls: its step's discretisation \
-                 error, which a smaller dt closes; neither {}'s {} nor the model is at fault.",
-                x.id,
-                p.id,
-                off(x),
-                off(p),
-                x.model.engine,
-                part(string)
-            )
-        }
-        Judgement::Floor { out } => {
-            let (x, p) = if out == a.id { (a, b) } else { (b, a) };
-            format!(
-                "{} is further from the model than {} ({}, {}; {diff}), but its levels do not \
-                 converge as dt falls: the precision floor of an f32-class engine (or chaos \
-                 amplifying its rounding); neither {}'s {} nor the model is at fault.",
-                x.id,
-                p.id,
-                off(x),
-                off(p),
-                x.model.engine,
-                part(string)
-            )
-        }
+        Judgement::Discretisation { out, order } => further(
+            out,
+            &format!(
+                "it converges to the exact equations at order {order:.2} as dt falls: its \
+                 step's discretisation error, which a smaller dt closes"
+            ),
+        ),
+        Judgement::Floor { out } => further(
+            out,
+            "its levels do not converge as dt falls: the precision floor of an f32-class \
+             engine (or chaos amplifying its rounding)",
+        ),
     }
 }
 
