@@ -128,8 +128,21 @@ pub struct Obs {
     along: [f64; 2],
     /// The body's centre-of-mass velocity, m/s (engine coordinates).
     v_com: [f64; 2],
+    /// The body's angular velocity, rad/s.
+    omega: f64,
+    /// The height of its centre of mass, m (engine coordinates).
+    y_com: f64,
+}
+
+impl Obs {
     /// The body's mechanical energy, J: kinetic plus m g Y_C (meaningful in the world frame).
-    energy: f64,
+    /// Taken only at the samples, not at every step.
+    fn energy(&self, p: &Params) -> f64 {
+        let [vx, vy] = self.v_com;
+        0.5 * p.m * (vx * vx + vy * vy)
+            + 0.5 * p.j * self.omega * self.omega
+            + p.m * p.g * self.y_com
+    }
 }
 
 /// The engine's state at time `t`, its angles continued from `last` (rad).
@@ -154,8 +167,6 @@ pub fn observe(world: &impl World, p: &Params, t: f64, last: [f64; 2]) -> Obs {
     let len2 = rx * rx + ry * ry;
     let len = len2.sqrt();
     let y_com = b.o2[1] - dy;
-    let kinetic =
-        0.5 * p.m * (b.v_com[0] * b.v_com[0] + b.v_com[1] * b.v_com[1]) + 0.5 * p.j * w * w;
     Obs {
         angles: [theta, phi],
         rates: [(rx * wy - ry * wx) / len2, w],
@@ -163,7 +174,8 @@ pub fn observe(world: &impl World, p: &Params, t: f64, last: [f64; 2]) -> Obs {
         slack: b.slack,
         along: [rx / len, ry / len],
         v_com: b.v_com,
-        energy: kinetic + p.m * p.g * y_com,
+        omega: w,
+        y_com,
     }
 }
 
@@ -213,6 +225,9 @@ pub fn run(
     let inertial = world.frame() == Frame::World;
     // At t = 0 the velocities are the initial state's, set exactly: no lag to correct.
     let first = observe(world, p, 0.0, [x0[0], x0[1]]);
+    let first_energy = first.energy(p);
+    // On a fixed anchor the anchor does no work: nothing to sum.
+    let anchor_moves = inertial && (p.a != 0.0 || p.b != 0.0);
     // The work the string has done on the body: the anchor's, since an inextensible string
     // passes it on whole (F . v_O2 = F . v_O1 when |O1 O2| is constant), summed step by step
     // as the step's impulse times the anchor's velocity at mid-step; 0 on a fixed anchor.
@@ -223,7 +238,7 @@ pub fn run(
             t: grid.time(i),
             state: [obs.angles[0], obs.angles[1], rate[0], rate[1]],
             tension: inertial.then_some(force),
-            energy_residual: inertial.then_some(obs.energy - first.energy - work),
+            energy_residual: inertial.then(|| obs.energy(p) - first_energy - work),
             drift: Some(obs.drift),
             slack: obs.slack,
         });
@@ -234,7 +249,7 @@ pub fn run(
         let (t, t_next) = ((k - 1) as f64 * dt, k as f64 * dt);
         world.step(p, t, t_next);
         let next = observe(world, p, t_next, at.angles);
-        if inertial {
+        if anchor_moves {
             let f = string_force(p, &at, &next, dt);
             let v = anchor_velocity(p, 0.5 * (t + t_next));
             work += (f[0] * v[0] + f[1] * v[1]) * dt;
