@@ -40,6 +40,16 @@ pub enum InputError {
         key: String,
         message: String,
     },
+    /// A data file the scenario imports (`data`, as the scenario names it) that cannot be
+    /// used: `at` is `:line:column` (or `:line`, or empty) in that file.
+    #[error("{file}: {key} = {data:?}: {data}{at}: {message}")]
+    Data {
+        file: String,
+        key: String,
+        data: String,
+        at: String,
+        message: String,
+    },
     /// A command-line argument that does not fit the scenario (for example `--solvers` naming a
     /// solver the scenario does not configure).
     #[error("{message}")]

@@ -19,6 +19,8 @@ pub mod analysis;
 pub mod claims;
 pub mod convergence;
 pub mod error;
+pub mod formula;
+pub mod import;
 pub mod model;
 pub mod output;
 pub mod periodic;

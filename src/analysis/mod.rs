@@ -54,7 +54,7 @@ impl SolverRun {
     /// The run of `spec` that cost `cost`, from its fold (whose figure rows it takes).
     fn folded(spec: &SolverSpec, cost: Cost, f: &mut fold::Folded) -> SolverRun {
         SolverRun {
-            spec: *spec,
+            spec: spec.clone(),
             cost,
             diagnostics: f.diagnostics,
             shown: std::mem::take(&mut f.shown),

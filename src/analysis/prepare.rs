@@ -68,6 +68,19 @@ pub fn prepare(scenario: Scenario, selection: Option<&[SolverId]>) -> Result<Pre
                 .state(scenario.params.omega, 0.0),
             None,
         ),
+        Initial::Formula { formula } => {
+            let unsatisfiable = |message: String| InputError::Unsatisfiable {
+                file: scenario.source.clone(),
+                key: format!("initial.from = \"{formula}\""),
+                message,
+            };
+            let Some(SolverSpec::Formula(spec)) = scenario.find_solver(formula) else {
+                return Err(unsatisfiable("the scenario defines no such formula".into()));
+            };
+            let state = crate::solvers::formula::state_at(spec, &scenario.params, 0.0)
+                .map_err(|e| unsatisfiable(e.to_string()))?;
+            (state, None)
+        }
     };
     let warnings = warnings::scenario_warnings(&scenario);
     Ok(Prepared {
@@ -99,6 +112,6 @@ fn select(
         .solvers
         .iter()
         .filter(|s| s.id() == SolverId::Reference || ids.contains(&s.id()))
-        .copied()
+        .cloned()
         .collect())
 }

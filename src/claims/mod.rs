@@ -178,6 +178,15 @@ fn floquet(world: SolverId, prepared: &analysis::Prepared) -> Result<f64, String
                 "a series is a closed form, not a dynamical system: it has no monodromy matrix"
                     .to_string()
             }
+            SolverKind::Formula => {
+                "a formula is a closed form, not a dynamical system: it has no monodromy matrix"
+                    .to_string()
+            }
+            SolverKind::Imported => {
+                "an imported trajectory is data, not a dynamical system: it has no monodromy \
+                 matrix"
+                    .to_string()
+            }
             _ => format!("{world}: no Floquet multipliers defined"),
         }),
     }

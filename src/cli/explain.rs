@@ -67,6 +67,7 @@ pub(super) fn explain(sc: &Scenario, format: Format) -> String {
     let initial = match sc.initial {
         Initial::Periodic => "the exact periodic orbit (Newton shooting)".to_string(),
         Initial::Series { series } => format!("the {} series at t = 0", series.variant),
+        Initial::Formula { formula } => format!("the state of {formula} at t = 0"),
         Initial::State { state } => format!("{state:?}"),
     };
     let _ = writeln!(s, "initial state: {initial}");

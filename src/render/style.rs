@@ -59,7 +59,33 @@ pub fn of(id: SolverId) -> Style {
         SolverId::SeriesPrinted => s((120, 120, 120), None, 2, 6),
         SolverId::SeriesCorrected => s((200, 150, 0), Some("10 4"), 2, 7),
         SolverId::SeriesSmallForcing => s((0, 110, 120), Some("4 2 1 2"), 2, 8),
+        SolverId::Formula(_) => s(user_rgb(id), Some("6 2 1 2"), 3, 8),
+        SolverId::Imported(_) => s(user_rgb(id), Some("1 2"), 3, 3),
     }
+}
+
+/// A user-named solver's colour: its hue from an FNV-1a hash of its id (so the same id has
+/// the same colour in every figure, run and build), saturated and dark enough to read on
+/// white. Two ids share a colour only if their hashes agree in 16 bits.
+fn user_rgb(id: SolverId) -> (u8, u8, u8) {
+    let hash = id.as_str().bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    let hue = (hash & 0xffff) as f64 / 65536.0 * 6.0;
+    let (value, saturation) = (0.72, 0.85);
+    let chroma = value * saturation;
+    let x = chroma * (1.0 - (hue % 2.0 - 1.0).abs());
+    let (r, g, b) = match hue as u32 {
+        0 => (chroma, x, 0.0),
+        1 => (x, chroma, 0.0),
+        2 => (0.0, chroma, x),
+        3 => (0.0, x, chroma),
+        4 => (x, 0.0, chroma),
+        _ => (chroma, 0.0, x),
+    };
+    let m = value - chroma;
+    let byte = |c: f64| ((c + m) * 255.0).round() as u8;
+    (byte(r), byte(g), byte(b))
 }
 
 /// Styles for curves that are not solvers (the setup drawing, study plots), distinct from

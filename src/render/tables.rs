@@ -4,7 +4,7 @@
 use super::sig;
 use super::table::{Cell, Table};
 use crate::analysis::{Analysis, CheckResult, CheckStatus, Finding};
-use crate::spec::{Quantity, SolverSpec};
+use crate::spec::{FormulaSpec, Interpolation, Quantity, SolverSpec};
 
 /// The inputs at full precision (the shortest decimal that reads back to the same number),
 /// then the derived groups, mode frequencies and resonance distances with their definitions
@@ -65,11 +65,28 @@ pub fn inputs(a: &Analysis) -> Table {
     t
 }
 
+/// A formula as one line: theta, phi, the rates when given, then every `let`.
+pub fn formula_text(f: &FormulaSpec) -> String {
+    let mut parts = vec![format!("theta = {}", f.theta), format!("phi = {}", f.phi)];
+    if let Some(d) = &f.theta_dot {
+        parts.push(format!("theta_dot = {d}"));
+    }
+    if let Some(d) = &f.phi_dot {
+        parts.push(format!("phi_dot = {d}"));
+    }
+    parts.extend(
+        f.lets
+            .iter()
+            .map(|l| format!("{} = {}", l.name, l.expression)),
+    );
+    parts.join("; ")
+}
+
 /// Every solver's settings.
 pub fn settings(a: &Analysis) -> Table {
     let mut t = Table::new(&["solver", "kind", "settings"]);
     for r in a.runs() {
-        let (kind, what) = match r.spec {
+        let (kind, what) = match &r.spec {
             SolverSpec::Reference(tol) => (
                 "DOP853, adaptive",
                 format!("rtol {:e}, atol {:e}", tol.rtol, tol.atol),
@@ -100,6 +117,22 @@ pub fn settings(a: &Analysis) -> Table {
                     crate::spec::SeriesVariant::SmallForcing => format!("order {}", s.order),
                     _ => "as in docs/series.md".into(),
                 },
+            ),
+            SolverSpec::Formula(f) => ("formula (the scenario's)", formula_text(f.as_ref())),
+            SolverSpec::Imported(i) => (
+                "imported trajectory",
+                format!(
+                    "{} (SHA-256 {}), {} rows, time {}, angles in {}, {}",
+                    i.file,
+                    i.sha256,
+                    i.rows,
+                    i.time,
+                    i.angles,
+                    match i.interpolation {
+                        Interpolation::Exact => "on the sample grid as given".to_string(),
+                        m => format!("{m} interpolation"),
+                    }
+                ),
             ),
         };
         t.row(vec![r.id().as_str().into(), kind.into(), what.into()]);

@@ -11,6 +11,7 @@ mod raw;
 mod rules;
 mod series;
 mod text;
+mod user;
 mod validate;
 
 use std::path::Path;
@@ -98,6 +99,8 @@ pub enum Initial {
     Periodic,
     /// The state of this series at t = 0.
     Series { series: SeriesSpec },
+    /// The state of this formula solver of the scenario at t = 0.
+    Formula { formula: SolverId },
 }
 
 impl Scenario {

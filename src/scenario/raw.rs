@@ -103,11 +103,21 @@ pub struct RawAnchor {
     pub omega: f64,
 }
 
-/// Where the numerical solvers start, as `initial.from` names it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, strum::Display)]
-#[serde(rename_all = "kebab-case")]
-#[strum(serialize_all = "kebab-case")]
+/// Where the numerical solvers start, as `initial.from` names it: a fixed choice, or
+/// `formula-<name>`, a formula solver of the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InitialFrom {
+    Fixed(FixedFrom),
+    /// `formula-<name>` (a valid name; whether the scenario defines it is checked later).
+    Formula(SolverId),
+}
+
+/// The choices of `initial.from` that are not a formula.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, strum::Display, strum::EnumString, strum::VariantNames,
+)]
+#[strum(serialize_all = "kebab-case")]
+pub enum FixedFrom {
     State,
     Periodic,
     SeriesPrinted,
@@ -115,14 +125,43 @@ pub enum InitialFrom {
     SeriesSmallForcing,
 }
 
+/// Every value `initial.from` takes, for the message refusing another.
+static FROM_VALUES: LazyLock<Vec<&'static str>> = LazyLock::new(|| {
+    let mut v = FixedFrom::VARIANTS.to_vec();
+    v.push("formula-<name>");
+    v
+});
+
+impl<'de> Deserialize<'de> for InitialFrom {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        if let Ok(fixed) = s.parse::<FixedFrom>() {
+            return Ok(InitialFrom::Fixed(fixed));
+        }
+        match s.parse::<SolverId>() {
+            Ok(id @ SolverId::Formula(_)) => Ok(InitialFrom::Formula(id)),
+            _ => Err(de::Error::unknown_variant(&s, &FROM_VALUES)),
+        }
+    }
+}
+
+impl fmt::Display for InitialFrom {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
+            InitialFrom::Fixed(x) => x.fmt(f),
+            InitialFrom::Formula(id) => id.fmt(f),
+        }
+    }
+}
+
 impl InitialFrom {
     /// The series this choice starts from, if it names one.
     pub fn series(self) -> Option<SeriesVariant> {
         match self {
-            InitialFrom::SeriesPrinted => Some(SeriesVariant::Printed),
-            InitialFrom::SeriesCorrected => Some(SeriesVariant::Corrected),
-            InitialFrom::SeriesSmallForcing => Some(SeriesVariant::SmallForcing),
-            InitialFrom::State | InitialFrom::Periodic => None,
+            InitialFrom::Fixed(FixedFrom::SeriesPrinted) => Some(SeriesVariant::Printed),
+            InitialFrom::Fixed(FixedFrom::SeriesCorrected) => Some(SeriesVariant::Corrected),
+            InitialFrom::Fixed(FixedFrom::SeriesSmallForcing) => Some(SeriesVariant::SmallForcing),
+            _ => None,
         }
     }
 }
@@ -161,6 +200,67 @@ pub struct RawSolvers {
     pub box2d: Option<RawBox2d>,
     pub mujoco: Option<RawMujoco>,
     pub series: Option<RawSeries>,
+    /// `[solvers.formula.<name>]`, by name.
+    pub formula: BTreeMap<String, RawFormula>,
+    /// `[solvers.imported.<name>]`, by name.
+    pub imported: BTreeMap<String, RawImported>,
+}
+
+/// `[solvers.formula.<name>]`: an analytic model as expressions.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFormula {
+    pub description: Option<String>,
+    pub theta: String,
+    pub phi: String,
+    pub theta_dot: Option<String>,
+    pub phi_dot: Option<String>,
+    /// `[solvers.formula.<name>.let]`: named sub-expressions.
+    #[serde(rename = "let")]
+    pub lets: Option<BTreeMap<String, String>>,
+}
+
+/// `[solvers.imported.<name>]`: a trajectory from a CSV file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawImported {
+    /// The file, relative to the scenario file.
+    pub csv: String,
+    pub time: Option<RawTimeVar>,
+    pub columns: Option<RawColumns>,
+    pub angles: Option<RawAngles>,
+}
+
+/// The file's time variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, strum::Display)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum RawTimeVar {
+    /// t, s.
+    T,
+    /// tau = w t, rad.
+    Tau,
+}
+
+/// The file's angle unit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, strum::Display)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum RawAngles {
+    Rad,
+    Deg,
+}
+
+/// `columns = { theta = "q0", ... }`: the file's name for each quantity (default: its own).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawColumns {
+    pub t: Option<String>,
+    pub tau: Option<String>,
+    pub theta: Option<String>,
+    pub phi: Option<String>,
+    pub theta_dot: Option<String>,
+    pub phi_dot: Option<String>,
 }
 
 /// The keys `[solvers]` accepts, generated from the registry.
@@ -171,7 +271,7 @@ static SOLVER_KEYS: LazyLock<Vec<&'static str>> = LazyLock::new(|| {
             .filter(|id| id.kind() == SolverKind::FixedStep)
             .map(SolverId::as_str),
     );
-    keys.extend(["rapier", "box2d", "mujoco", "series"]);
+    keys.extend(["rapier", "box2d", "mujoco", "series", "formula", "imported"]);
     keys
 });
 
@@ -192,6 +292,8 @@ impl<'de> Deserialize<'de> for RawSolvers {
                         "box2d" => out.box2d = Some(map.next_value()?),
                         "mujoco" => out.mujoco = Some(map.next_value()?),
                         "series" => out.series = Some(map.next_value()?),
+                        "formula" => out.formula = map.next_value()?,
+                        "imported" => out.imported = map.next_value()?,
                         other => match other.parse::<SolverId>() {
                             Ok(id) if id.kind() == SolverKind::FixedStep => {
                                 out.fixed.push((id, map.next_value()?));

@@ -5,7 +5,7 @@
 use super::body::body;
 use super::checks;
 use super::raw::{
-    InitialFrom, RawBox2d, RawInitial, RawMujoco, RawRapier, RawScenario, RawSolvers,
+    FixedFrom, InitialFrom, RawBox2d, RawInitial, RawMujoco, RawRapier, RawScenario, RawSolvers,
 };
 use super::rules::Check;
 use super::series;
@@ -90,10 +90,30 @@ pub(super) fn validate(
         sample_s: sample,
         n_intervals: n_intervals as usize,
     };
-    let mut solvers = solvers(&c, raw.solvers, time)?;
+    let mut raw_solvers = raw.solvers.unwrap_or_default();
+    let formulas = super::user::formulas(&c, &raw_solvers.formula)?;
+    if let Initial::Formula { formula } = initial
+        && !formulas.iter().any(|f| f.id() == formula)
+    {
+        let defined: Vec<_> = formulas.iter().map(|f| f.id().to_string()).collect();
+        return Err(c.invalid(
+            "initial.from",
+            format!("\"{formula}\""),
+            format!(
+                "names no formula of this scenario: define [solvers.formula.{}] (defined: {})",
+                formula.user_name().unwrap_or_default(),
+                if defined.is_empty() {
+                    "none".to_string()
+                } else {
+                    defined.join(", ")
+                }
+            ),
+        ));
+    }
+    let imported = std::mem::take(&mut raw_solvers.imported);
+    let mut solvers = solvers(&c, raw_solvers, time)?;
     solvers.extend(series_config.specs.iter().map(|s| SolverSpec::Series(*s)));
-    // Every solver runs and is reported in registry order, whatever order the file uses.
-    solvers.sort_by_key(|s| s.id());
+    solvers.extend(formulas);
 
     let params = Params {
         g,
@@ -107,6 +127,9 @@ pub(super) fn validate(
     };
     derived(&c, &params)?;
     let groups = Groups::new(&params);
+    solvers.extend(super::user::imports(&c, &imported, time, omega)?);
+    // Every solver runs and is reported in registry order, whatever order the file uses.
+    solvers.sort_by_key(|s| s.id());
     let mut deferred = Vec::new();
     for r in series::guard(&groups, &series_config, &initial) {
         match guard {
@@ -319,8 +342,8 @@ fn initial(c: &Check, raw: Option<RawInitial>, order: u8) -> Result<Initial, Inp
         ("initial.theta_dot", raw.theta_dot),
         ("initial.phi_dot", raw.phi_dot),
     ];
-    let from = raw.from.unwrap_or(InitialFrom::State);
-    if from == InitialFrom::State {
+    let from = raw.from.unwrap_or(InitialFrom::Fixed(FixedFrom::State));
+    if from == InitialFrom::Fixed(FixedFrom::State) {
         let mut state = [0.0; 4];
         for (slot, (key, v)) in state.iter_mut().zip(values) {
             *slot = c.finite(key, v.unwrap_or(0.0))?;
@@ -334,20 +357,16 @@ fn initial(c: &Check, raw: Option<RawInitial>, order: u8) -> Result<Initial, Inp
             format!("cannot be given with initial.from = \"{from}\", which fixes the state"),
         ));
     }
-    Ok(match from.series() {
-        Some(variant) => Initial::Series {
+    Ok(match (from, from.series()) {
+        (InitialFrom::Formula(formula), _) => Initial::Formula { formula },
+        (_, Some(variant)) => Initial::Series {
             series: crate::spec::SeriesSpec { variant, order },
         },
-        None => Initial::Periodic,
+        (_, None) => Initial::Periodic,
     })
 }
 
-fn solvers(
-    c: &Check,
-    raw: Option<RawSolvers>,
-    time: TimeGrid,
-) -> Result<Vec<SolverSpec>, InputError> {
-    let raw = raw.unwrap_or_default();
+fn solvers(c: &Check, raw: RawSolvers, time: TimeGrid) -> Result<Vec<SolverSpec>, InputError> {
     let reference = match raw.reference {
         Some(t) => Tolerances {
             rtol: tolerance(c, "solvers.reference.rtol", t.rtol, MIN_RTOL)?,

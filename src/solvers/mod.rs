@@ -12,6 +12,8 @@
 mod diagnostics;
 pub mod dop853;
 pub mod engine;
+pub mod formula;
+pub mod imported;
 pub mod paper_ode;
 pub mod paper_ode_consistent;
 pub mod reference;
@@ -41,6 +43,8 @@ pub fn build(spec: &SolverSpec) -> Box<dyn Solver> {
         },
         SolverSpec::Engine(config) => Box::new(engine::Engine { config }),
         SolverSpec::Series(spec) => Box::new(series::Series { spec }),
+        SolverSpec::Formula(ref spec) => Box::new(formula::FormulaSolver { spec: spec.clone() }),
+        SolverSpec::Imported(ref spec) => Box::new(imported::Imported { spec: spec.clone() }),
     }
 }
 

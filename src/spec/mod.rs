@@ -13,6 +13,8 @@ mod solver;
 pub use body::{Body, Shape, ShapeKind, is_strictly_convex_ccw, signed_area2};
 pub use check::{Bound, Metric, Quantity};
 pub use solver::{
-    CONVERGENCE_LEVELS, EngineConfig, EngineModel, EngineName, Integrator, Precision, SeriesSpec,
-    SeriesVariant, SolverId, SolverKind, SolverSpec, StringModel, TimeGrid, Tolerances,
+    BUILTIN, CONVERGENCE_LEVELS, EngineConfig, EngineModel, EngineName, FORMULA_PREFIX,
+    FormulaSpec, IMPORTED_PREFIX, ImportSpec, Integrator, Interpolation, Let, MAX_USER_NAME,
+    Precision, SeriesSpec, SeriesVariant, SolverId, SolverKind, SolverSpec, StringModel, TimeGrid,
+    Tolerances, UserName, valid_user_name,
 };

@@ -1,36 +1,28 @@
 //! The solver registry: every solver this build knows is one [`SolverId`], and what kind of
 //! solver it is (which settings it takes, which string model and precision an engine id means,
 //! which series variant) is stated once, in [`SolverId::kind`]. The textual ids, `Display`,
-//! `FromStr`, serde and the list of all ids are derived from the enum, so adding a solver is
-//! one variant here, one implementation module under `solvers/` and its arm in
-//! `solvers::build` (the compiler points at that arm).
+//! `FromStr`, serde and the list of all ids come from one table ([`BUILTIN`]), so adding a
+//! solver is one variant here and its row, one implementation module under `solvers/` and its
+//! arm in `solvers::build` (the compiler points at that arm).
+//!
+//! Two kinds of id are the user's, named in a scenario: `formula-<name>` (an analytic model
+//! typed in as expressions) and `imported-<name>` (a trajectory read from a CSV file). Their
+//! names are interned ([`UserName`]), so that an id stays `Copy` and its text `&'static str`.
 //!
 //! The validated settings a scenario gives each solver ([`SolverSpec`]) live here too, so that
 //! the scenario can build them without importing the solvers.
 
-use serde::{Deserialize, Serialize};
-use strum::{Display, EnumIter, EnumString, IntoEnumIterator, IntoStaticStr, VariantNames};
+use std::collections::BTreeSet;
+use std::fmt;
+use std::str::FromStr;
+use std::sync::{Arc, Mutex};
 
-/// Every solver of this build, in the order they run and are reported (`reference` first).
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    PartialOrd,
-    Ord,
-    Hash,
-    Serialize,
-    Deserialize,
-    Display,
-    EnumString,
-    EnumIter,
-    IntoStaticStr,
-    VariantNames,
-)]
-#[serde(rename_all = "kebab-case")]
-#[strum(serialize_all = "kebab-case")]
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use strum::{Display, EnumIter, IntoStaticStr, VariantNames};
+
+/// Every solver of this build, in the order they run and are reported (`reference` first),
+/// then the user's formulas and imported trajectories, each kind in the order of its names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum SolverId {
     /// DOP853 on the exact equations: the yardstick.
     Reference,
@@ -54,12 +46,8 @@ pub enum SolverId {
     /// rapier2d (f32) with a reduced-coordinate multibody in the anchor's frame.
     RapierMultibodyF32,
     /// Box2D v3 with a rigid distance joint.
-    #[strum(serialize = "box2d-distance")]
-    #[serde(rename = "box2d-distance")]
     Box2dDistance,
     /// Box2D v3 with a rope: a distance joint limited to [min, l], its spring on at 0 Hz.
-    #[strum(serialize = "box2d-rope")]
-    #[serde(rename = "box2d-rope")]
     Box2dRope,
     /// MuJoCo in generalized coordinates, its RK4 integrator (cargo feature `mujoco`).
     MujocoRk4,
@@ -71,6 +59,142 @@ pub enum SolverId {
     SeriesCorrected,
     /// A valid expansion in the forcing amplitudes, exact in eps and mu.
     SeriesSmallForcing,
+    /// An analytic model written in the scenario as expressions (`[solvers.formula.<name>]`).
+    Formula(UserName),
+    /// A trajectory computed elsewhere, read from a CSV file (`[solvers.imported.<name>]`).
+    Imported(UserName),
+}
+
+/// Every built-in id with its text, in run order: the one table the text, `Display`,
+/// `FromStr`, serde and [`SolverId::all`] come from.
+pub const BUILTIN: [(SolverId, &str); 17] = [
+    (SolverId::Reference, "reference"),
+    (SolverId::Rk4, "rk4"),
+    (SolverId::PaperOde, "paper-ode"),
+    (SolverId::PaperOdeConsistent, "paper-ode-consistent"),
+    (SolverId::RapierDistance, "rapier-distance"),
+    (SolverId::RapierRope, "rapier-rope"),
+    (SolverId::RapierMultibody, "rapier-multibody"),
+    (SolverId::RapierDistanceF32, "rapier-distance-f32"),
+    (SolverId::RapierRopeF32, "rapier-rope-f32"),
+    (SolverId::RapierMultibodyF32, "rapier-multibody-f32"),
+    (SolverId::Box2dDistance, "box2d-distance"),
+    (SolverId::Box2dRope, "box2d-rope"),
+    (SolverId::MujocoRk4, "mujoco-rk4"),
+    (SolverId::MujocoEuler, "mujoco-euler"),
+    (SolverId::SeriesPrinted, "series-printed"),
+    (SolverId::SeriesCorrected, "series-corrected"),
+    (SolverId::SeriesSmallForcing, "series-small-forcing"),
+];
+
+/// The prefix of a formula solver's id.
+pub const FORMULA_PREFIX: &str = "formula-";
+/// The prefix of an imported trajectory's id.
+pub const IMPORTED_PREFIX: &str = "imported-";
+/// The longest name a user may give a formula or an imported trajectory.
+pub const MAX_USER_NAME: usize = 48;
+
+/// The full id of a user-named solver (`formula-first-harmonic`), interned: the same text is
+/// the same `&'static str`, so that a [`SolverId`] stays `Copy`. Ordered by its text. The
+/// interner keeps every distinct id it is given for the life of the process (a few bytes per
+/// name a scenario declares).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct UserName(&'static str);
+
+impl UserName {
+    fn intern(id: &str) -> UserName {
+        static IDS: Mutex<BTreeSet<&'static str>> = Mutex::new(BTreeSet::new());
+        let mut ids = IDS.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(&known) = ids.get(id) {
+            return UserName(known);
+        }
+        let leaked: &'static str = Box::leak(id.to_owned().into_boxed_str());
+        ids.insert(leaked);
+        UserName(leaked)
+    }
+
+    /// The name the user gave, without the kind's prefix.
+    pub fn name(self) -> &'static str {
+        match self.0.split_once('-') {
+            Some((_, name)) => name,
+            None => self.0,
+        }
+    }
+}
+
+/// Whether `name` may name a formula or an imported trajectory: 1 to [`MAX_USER_NAME`] ASCII
+/// letters, digits, `-` and `_`.
+pub fn valid_user_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= MAX_USER_NAME
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
+}
+
+impl fmt::Display for SolverId {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// An id that is neither built in nor a valid user-named one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownSolver;
+
+impl fmt::Display for UnknownSolver {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("unknown solver id")
+    }
+}
+
+impl std::error::Error for UnknownSolver {}
+
+impl FromStr for SolverId {
+    type Err = UnknownSolver;
+    fn from_str(s: &str) -> Result<SolverId, UnknownSolver> {
+        if let Some((id, _)) = BUILTIN.iter().find(|(_, text)| *text == s) {
+            return Ok(*id);
+        }
+        if let Some(name) = s.strip_prefix(FORMULA_PREFIX)
+            && valid_user_name(name)
+        {
+            return Ok(SolverId::Formula(UserName::intern(s)));
+        }
+        if let Some(name) = s.strip_prefix(IMPORTED_PREFIX)
+            && valid_user_name(name)
+        {
+            return Ok(SolverId::Imported(UserName::intern(s)));
+        }
+        Err(UnknownSolver)
+    }
+}
+
+impl VariantNames for SolverId {
+    /// The built-in ids; a scenario adds `formula-<name>` and `imported-<name>`.
+    const VARIANTS: &'static [&'static str] = &{
+        let mut out = [""; BUILTIN.len()];
+        let mut i = 0;
+        while i < BUILTIN.len() {
+            out[i] = BUILTIN[i].1;
+            i += 1;
+        }
+        out
+    };
+}
+
+impl Serialize for SolverId {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for SolverId {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<SolverId, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse()
+            .map_err(|_| serde::de::Error::unknown_variant(&s, SolverId::VARIANTS))
+    }
 }
 
 /// What kind of solver an id is, and so which settings it takes.
@@ -85,6 +209,10 @@ pub enum SolverKind {
     Engine(EngineModel),
     /// A closed-form series (`[solvers].series`).
     Series(SeriesVariant),
+    /// The user's analytic model (`[solvers.formula.<name>]`).
+    Formula,
+    /// A trajectory read from a file (`[solvers.imported.<name>]`).
+    Imported,
 }
 
 /// One engine formulation: which engine, how it models the string, in which precision, with
@@ -127,17 +255,51 @@ impl SolverId {
             SolverId::SeriesPrinted => Series(V::Printed),
             SolverId::SeriesCorrected => Series(V::Corrected),
             SolverId::SeriesSmallForcing => Series(V::SmallForcing),
+            SolverId::Formula(_) => SolverKind::Formula,
+            SolverId::Imported(_) => SolverKind::Imported,
         }
     }
 
-    /// Every id, in run order.
+    /// Every built-in id, in run order (a scenario's formulas and imports come after).
     pub fn all() -> impl Iterator<Item = SolverId> {
-        SolverId::iter()
+        BUILTIN.into_iter().map(|(id, _)| id)
     }
 
-    /// The textual id (`rapier-distance-f32`).
+    /// The textual id (`rapier-distance-f32`, `formula-first-harmonic`).
     pub fn as_str(self) -> &'static str {
-        self.into()
+        match self {
+            SolverId::Formula(n) | SolverId::Imported(n) => n.0,
+            builtin => {
+                BUILTIN
+                    .iter()
+                    .find(|(id, _)| *id == builtin)
+                    .expect("every built-in id has a row in BUILTIN (a test checks it)")
+                    .1
+            }
+        }
+    }
+
+    /// The id of the formula named `name` (a valid user name).
+    pub fn formula(name: &str) -> SolverId {
+        SolverId::Formula(UserName::intern(&format!("{FORMULA_PREFIX}{name}")))
+    }
+
+    /// The id of the imported trajectory named `name` (a valid user name).
+    pub fn imported(name: &str) -> SolverId {
+        SolverId::Imported(UserName::intern(&format!("{IMPORTED_PREFIX}{name}")))
+    }
+
+    /// The name the user gave a formula or an imported trajectory (`first-harmonic`).
+    pub fn user_name(self) -> Option<&'static str> {
+        match self {
+            SolverId::Formula(n) | SolverId::Imported(n) => Some(n.name()),
+            _ => None,
+        }
+    }
+
+    /// Whether this id names a solver the user defined in a scenario.
+    pub fn is_user(self) -> bool {
+        matches!(self, SolverId::Formula(_) | SolverId::Imported(_))
     }
 
     /// Every id, comma-separated, for messages.
@@ -345,8 +507,78 @@ impl EngineConfig {
     }
 }
 
+/// A formula solver as the scenario wrote it: the expressions' text, checked (parsed, names
+/// resolved, `let` order found) by `formula` when the scenario is validated, and compiled
+/// again from this text when the solver is built.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FormulaSpec {
+    pub id: SolverId,
+    pub description: Option<String>,
+    /// rad.
+    pub theta: String,
+    /// rad.
+    pub phi: String,
+    /// rad/s; `None`: the exact time derivative of `theta`.
+    pub theta_dot: Option<String>,
+    /// rad/s; `None`: the exact time derivative of `phi`.
+    pub phi_dot: Option<String>,
+    /// The named sub-expressions, in the order written.
+    pub lets: Vec<Let>,
+}
+
+/// One `let` of a formula: `name = "expression"`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Let {
+    pub name: String,
+    pub expression: String,
+}
+
+/// How an imported trajectory was put on the sample grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Display, IntoStaticStr)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+pub enum Interpolation {
+    /// Every sample time is one of the file's times: its values are used as they are.
+    Exact,
+    /// Cubic Hermite on the file's angles and rates.
+    Hermite,
+    /// A not-a-knot cubic spline through the file's angles; the rates are its derivative.
+    Spline,
+}
+
+/// An imported trajectory, read and checked when the scenario was validated, already on the
+/// scenario's sample grid.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImportSpec {
+    pub id: SolverId,
+    /// The file as the scenario names it (relative to the scenario file).
+    pub file: String,
+    /// The SHA-256 of the file's bytes, hex.
+    pub sha256: String,
+    pub bytes: u64,
+    /// Data rows (the header not counted).
+    pub rows: u64,
+    /// `t` (s) or `tau` (rad): the file's time variable.
+    pub time: String,
+    /// `rad` or `deg`: the file's angle unit.
+    pub angles: String,
+    /// The file's column for each quantity.
+    pub columns: [String; 5],
+    /// Whether the file gave the rates.
+    pub rates_given: bool,
+    pub interpolation: Interpolation,
+    /// The estimated largest interpolation error on the grid of theta, phi (rad), theta_dot,
+    /// phi_dot (rad/s); 0 when [`Interpolation::Exact`].
+    pub estimate: [f64; 4],
+    /// How `estimate` was obtained, in one sentence.
+    pub estimate_method: String,
+    /// The states on the sample grid.
+    #[serde(skip)]
+    pub states: Arc<Vec<[f64; 4]>>,
+}
+
 /// The validated settings of one solver, as a scenario's `[solvers]` table chose them.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum SolverSpec {
     /// The reference's tolerances.
@@ -357,6 +589,10 @@ pub enum SolverSpec {
     Engine(EngineConfig),
     /// One series variant.
     Series(SeriesSpec),
+    /// The user's analytic model.
+    Formula(Arc<FormulaSpec>),
+    /// A trajectory computed elsewhere.
+    Imported(Arc<ImportSpec>),
 }
 
 impl SolverSpec {
@@ -368,6 +604,8 @@ impl SolverSpec {
             SolverSpec::Engine(c) => SolverId::engine(c.model())
                 .expect("validation builds only registered engine formulations"),
             SolverSpec::Series(s) => SolverId::series(s.variant),
+            SolverSpec::Formula(f) => f.id,
+            SolverSpec::Imported(i) => i.id,
         }
     }
 
@@ -376,7 +614,10 @@ impl SolverSpec {
         match self {
             SolverSpec::FixedStep { dt_s, .. } => Some(*dt_s),
             SolverSpec::Engine(c) => Some(c.dt_s),
-            SolverSpec::Reference(_) | SolverSpec::Series(_) => None,
+            SolverSpec::Reference(_)
+            | SolverSpec::Series(_)
+            | SolverSpec::Formula(_)
+            | SolverSpec::Imported(_) => None,
         }
     }
 
@@ -386,7 +627,10 @@ impl SolverSpec {
         match *self {
             SolverSpec::FixedStep { id, .. } => Some(SolverSpec::FixedStep { id, dt_s }),
             SolverSpec::Engine(c) => Some(SolverSpec::Engine(EngineConfig { dt_s, ..c })),
-            SolverSpec::Reference(_) | SolverSpec::Series(_) => None,
+            SolverSpec::Reference(_)
+            | SolverSpec::Series(_)
+            | SolverSpec::Formula(_)
+            | SolverSpec::Imported(_) => None,
         }
     }
 }

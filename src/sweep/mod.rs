@@ -285,7 +285,7 @@ pub fn evaluate(sweep: &Sweep, point: &Point) -> Outcome {
         Err(e) => return all(Status::Refused, &message_of(&e.to_string(), point)),
     };
     let problem = prepared.problem();
-    let reference_spec = prepared.specs[0];
+    let reference_spec = prepared.specs[0].clone();
     let reference = match ReferenceRun::run(&reference_spec, &problem, None) {
         Ok(r) => r,
         Err(e) => return all(Status::Failed, &format!("the reference failed: {e}")),

@@ -95,6 +95,24 @@ impl Base {
                 rule,
             })?;
         }
+        // A file holds one run at one set of parameters: it cannot follow the points.
+        if let Some(name) = table
+            .get("solvers")
+            .and_then(|s| s.get("imported"))
+            .and_then(toml::Value::as_table)
+            .and_then(|t| t.keys().next())
+        {
+            return Err(InputError::Invalid {
+                file: label.to_string(),
+                key: format!("solvers.imported.{name}"),
+                value: "(an imported trajectory)".into(),
+                rule: format!(
+                    "a sweep cannot use an imported trajectory: its file holds one run at one set \
+                     of parameters, and the sweep {file} changes them at every point; sweep a \
+                     copy of the base without [solvers.imported.{name}]"
+                ),
+            });
+        }
         let source = format!("{label} with the sweep's [set]");
         let text = toml::to_string(&table).expect("a parsed table serializes");
         let scenario = Scenario::parse(&text, &source, Some(&sweep.name))?;

@@ -249,12 +249,12 @@ fn runs_on_parallel_threads_equal_sequential_runs_bit_for_bit() {
     ];
     let alone: Vec<Trajectory> = specs
         .iter()
-        .map(|s| runs(&sc, 10.0, 0.05, &[*s]).remove(0))
+        .map(|s| runs(&sc, 10.0, 0.05, std::slice::from_ref(s)).remove(0))
         .collect();
     let together: Vec<Trajectory> = std::thread::scope(|scope| {
         let handles: Vec<_> = specs
             .iter()
-            .map(|s| scope.spawn(|| runs(&sc, 10.0, 0.05, &[*s]).remove(0)))
+            .map(|s| scope.spawn(|| runs(&sc, 10.0, 0.05, std::slice::from_ref(s)).remove(0)))
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });

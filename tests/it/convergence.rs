@@ -216,7 +216,7 @@ fn an_engine_with_the_wrong_body_is_found_to_converge_to_something_else() {
     };
     let wrong_groups = solidpend::model::Groups::new(&wrong_params);
     let wrong = problem(&wrong_params, &wrong_groups, &sc, grid);
-    let spec = *sc.find_solver(SolverId::RapierDistance).unwrap();
+    let spec = sc.find_solver(SolverId::RapierDistance).unwrap().clone();
     let yardstick = convergence::yardstick(&right, &sc.solvers[0], &reference.states).unwrap();
     let c = convergence::study_levels(&wrong, &reference.states, &amplitudes, yardstick, &spec, 3)
         .unwrap();

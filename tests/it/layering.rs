@@ -12,8 +12,13 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("model", &[]),
     ("spec", &["model"]),
     ("series", &["model", "spec"]),
-    ("solvers", &["error", "model", "spec", "series"]),
-    ("scenario", &["error", "model", "spec", "series"]),
+    ("formula", &["model"]),
+    ("import", &["error", "model", "spec"]),
+    ("solvers", &["error", "model", "spec", "series", "formula"]),
+    (
+        "scenario",
+        &["error", "model", "spec", "series", "formula", "import"],
+    ),
     ("periodic", &["model", "spec", "solvers"]),
     (
         "analysis",

@@ -5,7 +5,8 @@
 
 use crate::analysis::{Analysis, Class, Compared, Convergence, Finding};
 use crate::render::sig;
-use crate::spec::{Quantity, SolverId};
+use crate::render::tables::formula_text;
+use crate::spec::{Interpolation, Quantity, SolverId, SolverSpec};
 
 /// The thresholds, as the report states them.
 pub const THRESHOLDS: &str = "A solver agrees with the exact equations when its max-abs error in every one of theta, \
@@ -55,14 +56,15 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
         let (rel, q) = worst_relative(c);
         out.push(format!(
             "{} {}: max error {} rad in theta and {} rad in phi; worst relative to its amplitude \
-             is {q}, {} of {} {}.{convergence}",
+             is {q}, {} of {} {}.{convergence}{}",
             c.run.id(),
             word(rel),
             sig(c.error.get(Quantity::Theta).max_abs),
             sig(c.error.get(Quantity::Phi).max_abs),
             sig(rel),
             sig(a.amplitudes[q.index()]),
-            q.unit()
+            q.unit(),
+            user_sentence(&c.run.spec),
         ));
     }
     if let (Some(d), Some(ode), Some(series)) = (
@@ -92,6 +94,44 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
         );
     }
     out
+}
+
+/// What a user's solver is, said after its verdict: a formula's expressions, an imported
+/// file's name, hash and interpolation with its estimated error. Empty for the others.
+pub fn user_sentence(spec: &SolverSpec) -> String {
+    match spec {
+        SolverSpec::Formula(f) => format!(
+            " Its formula{}: {}.",
+            f.description
+                .as_ref()
+                .map(|d| format!(" ({d})"))
+                .unwrap_or_default(),
+            formula_text(f)
+        ),
+        SolverSpec::Imported(i) => {
+            let how = match i.interpolation {
+                Interpolation::Exact => {
+                    "its times include every sample time, so its values are used as they are"
+                        .to_string()
+                }
+                m => format!(
+                    "it was put on the sample grid by {m} interpolation, whose error is \
+                     estimated at {} rad in theta, {} rad in phi, {} rad/s in theta' and {} \
+                     rad/s in phi' ({})",
+                    sig(i.estimate[0]),
+                    sig(i.estimate[1]),
+                    sig(i.estimate[2]),
+                    sig(i.estimate[3]),
+                    i.estimate_method
+                ),
+            };
+            format!(
+                " It was read from {} (SHA-256 {}, {} rows); {how}.",
+                i.file, i.sha256, i.rows
+            )
+        }
+        _ => String::new(),
+    }
 }
 
 /// How the paper's own ODE and its printed series compare with each other and with the

@@ -1,0 +1,209 @@
+//! Validation of the solvers a user brings: `[solvers.formula.<name>]` (an analytic model as
+//! expressions, compiled by [`crate::formula`] so that a syntax error, an unknown name or a
+//! `let` cycle is refused here, naming the key path and the column) and
+//! `[solvers.imported.<name>]` (a CSV file read, hashed, checked and put on the sample grid by
+//! [`crate::import`], relative to the scenario file, before any solver runs).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::raw::{RawAngles, RawFormula, RawImported, RawTimeVar};
+use super::rules::Check;
+use crate::error::InputError;
+use crate::formula::{Formula, Source};
+use crate::import;
+use crate::spec::{
+    FormulaSpec, ImportSpec, Interpolation, Let, MAX_USER_NAME, SolverId, SolverSpec, TimeGrid,
+    valid_user_name,
+};
+
+/// A name under `[solvers.formula]` or `[solvers.imported]` that cannot make an id.
+fn name(c: &Check, table: &str, name: &str) -> Result<(), InputError> {
+    if valid_user_name(name) {
+        Ok(())
+    } else {
+        Err(c.invalid(
+            &format!("solvers.{table}"),
+            format!("{name:?}"),
+            format!(
+                "a name must be 1 to {MAX_USER_NAME} ASCII letters, digits, `-` or `_` (it \
+                 makes the id `{table}-<name>` and file names)"
+            ),
+        ))
+    }
+}
+
+/// Every formula, compiled once to check it; the spec keeps the text.
+pub(super) fn formulas(
+    c: &Check,
+    raw: &std::collections::BTreeMap<String, RawFormula>,
+) -> Result<Vec<SolverSpec>, InputError> {
+    let mut out = Vec::new();
+    for (n, f) in raw {
+        name(c, "formula", n)?;
+        let key = format!("solvers.formula.{n}");
+        let lets: Vec<(String, String)> = f
+            .lets
+            .iter()
+            .flatten()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        let source = Source {
+            key: &key,
+            theta: &f.theta,
+            phi: &f.phi,
+            theta_dot: f.theta_dot.as_deref(),
+            phi_dot: f.phi_dot.as_deref(),
+            lets: &lets,
+        };
+        if let Err(e) = Formula::compile(&source) {
+            let expression = expression_at(f, &lets, &key, &e.key);
+            let rule = match e.column {
+                Some(col) => format!("column {col}: {}", e.message),
+                None => e.message,
+            };
+            return Err(c.invalid(&e.key, format!("{expression:?}"), rule));
+        }
+        out.push(SolverSpec::Formula(Arc::new(FormulaSpec {
+            id: SolverId::formula(n),
+            description: f.description.clone(),
+            theta: f.theta.clone(),
+            phi: f.phi.clone(),
+            theta_dot: f.theta_dot.clone(),
+            phi_dot: f.phi_dot.clone(),
+            lets: lets
+                .into_iter()
+                .map(|(name, expression)| Let { name, expression })
+                .collect(),
+        })));
+    }
+    Ok(out)
+}
+
+/// The expression a compile error's key names, to quote it.
+fn expression_at(f: &RawFormula, lets: &[(String, String)], key: &str, at: &str) -> String {
+    let field = at.strip_prefix(key).unwrap_or(at).trim_start_matches('.');
+    match field {
+        "theta" => f.theta.clone(),
+        "phi" => f.phi.clone(),
+        "theta_dot" => f.theta_dot.clone().unwrap_or_default(),
+        "phi_dot" => f.phi_dot.clone().unwrap_or_default(),
+        other => other
+            .strip_prefix("let.")
+            .and_then(|n| lets.iter().find(|(k, _)| k == n))
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default(),
+    }
+}
+
+/// Every imported trajectory, read and put on `grid`; `omega` (rad/s) turns tau into t.
+pub(super) fn imports(
+    c: &Check,
+    raw: &std::collections::BTreeMap<String, RawImported>,
+    grid: TimeGrid,
+    omega: f64,
+) -> Result<Vec<SolverSpec>, InputError> {
+    let mut out = Vec::new();
+    for (n, r) in raw {
+        name(c, "imported", n)?;
+        let key = format!("solvers.imported.{n}");
+        let path = resolve(c.file, &r.csv);
+        let time = r.time.unwrap_or(RawTimeVar::T);
+        let angles = r.angles.unwrap_or(RawAngles::Rad);
+        let cols = r.columns.as_ref();
+        let pick = |given: Option<&Option<String>>, default: &str| {
+            given
+                .and_then(Clone::clone)
+                .unwrap_or_else(|| default.to_string())
+        };
+        let (time_given, other_time) = match time {
+            RawTimeVar::T => (cols.map(|c| &c.t), cols.and_then(|c| c.tau.as_ref())),
+            RawTimeVar::Tau => (cols.map(|c| &c.tau), cols.and_then(|c| c.t.as_ref())),
+        };
+        if let Some(other) = other_time {
+            let (k, v) = match time {
+                RawTimeVar::T => ("tau", "t"),
+                RawTimeVar::Tau => ("t", "tau"),
+            };
+            return Err(c.invalid(
+                &format!("{key}.columns.{k}"),
+                format!("{other:?}"),
+                format!(
+                    "names the {k} column, but {key}.time = \"{v}\"; rename the {v} column instead"
+                ),
+            ));
+        }
+        let columns = [
+            pick(time_given, &time.to_string()),
+            pick(cols.map(|c| &c.theta), "theta"),
+            pick(cols.map(|c| &c.phi), "phi"),
+            pick(cols.map(|c| &c.theta_dot), "theta_dot"),
+            pick(cols.map(|c| &c.phi_dot), "phi_dot"),
+        ];
+        let request = import::Request {
+            path: &path,
+            shown: &r.csv,
+            key: &key,
+            time: match time {
+                RawTimeVar::T => import::TimeVar::T,
+                RawTimeVar::Tau => import::TimeVar::Tau,
+            },
+            columns: import::Columns {
+                time: &columns[0],
+                theta: &columns[1],
+                phi: &columns[2],
+                theta_dot: &columns[3],
+                phi_dot: &columns[4],
+            },
+            angles: match angles {
+                RawAngles::Rad => import::Angles::Rad,
+                RawAngles::Deg => import::Angles::Deg,
+            },
+            omega,
+        };
+        let got = import::load(&request, &grid).map_err(|e| InputError::Data {
+            file: c.file.to_string(),
+            key: format!("{key}.csv"),
+            data: r.csv.clone(),
+            at: match (e.line, e.column) {
+                (Some(l), Some(col)) => format!(":{l}:{col}"),
+                (Some(l), None) => format!(":{l}"),
+                _ => String::new(),
+            },
+            message: e.message,
+        })?;
+        out.push(SolverSpec::Imported(Arc::new(ImportSpec {
+            id: SolverId::imported(n),
+            file: r.csv.clone(),
+            sha256: got.sha256,
+            bytes: got.bytes,
+            rows: got.rows,
+            time: time.to_string(),
+            angles: angles.to_string(),
+            columns,
+            rates_given: got.rates_given,
+            interpolation: match got.method {
+                import::Method::Exact => Interpolation::Exact,
+                import::Method::Hermite => Interpolation::Hermite,
+                import::Method::Spline => Interpolation::Spline,
+            },
+            estimate: got.estimate,
+            estimate_method: got.estimate_method.to_string(),
+            states: Arc::new(got.states),
+        })));
+    }
+    Ok(out)
+}
+
+/// `csv` relative to the folder of the scenario file `file` (the working folder for the
+/// embedded default, which names no file).
+fn resolve(file: &str, csv: &str) -> PathBuf {
+    let csv = Path::new(csv);
+    if csv.is_absolute() || file.starts_with('<') {
+        return csv.to_path_buf();
+    }
+    match Path::new(file).parent() {
+        Some(dir) => dir.join(csv),
+        None => csv.to_path_buf(),
+    }
+}
