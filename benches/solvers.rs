@@ -108,7 +108,7 @@ fn benches(c: &mut Criterion) {
     group.finish();
 
     // Where the reference's time goes, each line adding one piece of what `run` does.
-    let reference = sc.solvers[0];
+    let reference = sc.solvers[0].clone();
     let SolverSpec::Reference(tol) = reference else {
         unreachable!("the reference comes first")
     };
