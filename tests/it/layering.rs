@@ -14,6 +14,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("series", &["model", "spec"]),
     ("solvers", &["error", "model", "spec", "series"]),
     ("scenario", &["error", "model", "spec", "series"]),
+    ("import", &[]),
     ("periodic", &["model", "spec", "solvers"]),
     (
         "analysis",
