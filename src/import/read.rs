@@ -404,6 +404,14 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
         }
         table.lines.1 = line;
     }
+    // A vector grown by doubling holds up to twice its length; the last doubling's spare
+    // (5% at 10^6 rows) is given back, usually in place.
+    for column in [&mut table.t, &mut table.theta, &mut table.phi]
+        .into_iter()
+        .chain(table.rates.iter_mut().flatten())
+    {
+        column.shrink_to_fit();
+    }
     let source = rdr.into_inner();
     table.bytes = source.bytes;
     table.sha256 = digest(source);

@@ -73,7 +73,9 @@ const SPLINE: &str = "The angles' as 4/15 and the rates' (the spline's derivativ
 
 /// `v` at every second index and at the last.
 fn every_second(v: &[f64]) -> Vec<f64> {
-    let mut out: Vec<f64> = v.iter().step_by(2).copied().collect();
+    // Sized once: a push past a collected vector's exact length would double it.
+    let mut out = Vec::with_capacity(v.len() / 2 + 2);
+    out.extend(v.iter().step_by(2).copied());
     if (v.len() - 1) % 2 == 1 {
         out.push(v[v.len() - 1]);
     }
@@ -192,8 +194,10 @@ pub(super) fn resample(
             estimate_method,
         };
     }
+    // Quantity by quantity, each temporary dropped as soon as it has served, so that at most
+    // one fine slope vector, its solver's scratch and the coarse copies (half size) are held
+    // beside the columns and the states: the 10^6-row budget (benches/import_memory.rs).
     for (q, y) in knots.angles.iter().enumerate() {
-        let yc = every_second(y);
         let m = not_a_knot_slopes(t, y);
         let spline = Cubic { x: t, y, m: &m };
         match knots.rates {
@@ -202,6 +206,7 @@ pub(super) fn resample(
                     states[k][q] = v;
                     states[k][q + 2] = s;
                 });
+                let yc = every_second(y);
                 let mc = not_a_knot_slopes(&tc, &yc);
                 let coarse = Cubic {
                     x: &tc,
@@ -216,14 +221,18 @@ pub(super) fn resample(
                 let r = r[q];
                 let hermite = Cubic { x: t, y, m: r };
                 on_grid(&hermite, grid, n, |k, (v, _)| states[k][q] = v);
-                let rc = every_second(r);
-                let coarse = Cubic {
-                    x: &tc,
-                    y: &yc,
-                    m: &rc,
-                };
                 let against_spline = max_diff(&hermite, &spline, grid, n, true)[0];
-                let halved = max_diff(&hermite, &coarse, grid, n, true)[0] * VALUE_SCALE;
+                drop(m);
+                let rc = every_second(r);
+                let halved = {
+                    let yc = every_second(y);
+                    let coarse = Cubic {
+                        x: &tc,
+                        y: &yc,
+                        m: &rc,
+                    };
+                    max_diff(&hermite, &coarse, grid, n, true)[0] * VALUE_SCALE
+                };
                 estimate[q] = against_spline.max(halved);
                 // The rates: their own not-a-knot spline.
                 let mr = not_a_knot_slopes(t, r);
