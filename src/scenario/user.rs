@@ -161,7 +161,7 @@ pub(super) fn imports(
             },
             omega,
         };
-        let got = import::load(&request, &grid).map_err(|e| InputError::Data {
+        let got = import::load(&request, |k| grid.time(k), grid.n_samples()).map_err(|e| InputError::Data {
             file: c.file.to_string(),
             key: format!("{key}.csv"),
             data: r.csv.clone(),

@@ -13,7 +13,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("spec", &["model"]),
     ("series", &["model", "spec"]),
     ("formula", &["model"]),
-    ("import", &["error", "model", "spec"]),
+    ("import", &[]),
     ("solvers", &["error", "model", "spec", "series", "formula"]),
     (
         "scenario",

@@ -97,3 +97,56 @@ fn every_fixed_step_id_is_a_solvers_key() {
         "{e}"
     );
 }
+
+#[test]
+fn user_ids_round_trip_and_run_after_every_builtin_in_name_order() {
+    let a = SolverId::from_str("formula-first-harmonic").unwrap();
+    assert_eq!(a, SolverId::formula("first-harmonic"));
+    assert_eq!(a.kind(), SolverKind::Formula);
+    assert_eq!(a.user_name(), Some("first-harmonic"));
+    assert_eq!(a.to_string(), "formula-first-harmonic");
+    assert_eq!(serde_json::to_value(a).unwrap(), "formula-first-harmonic");
+    assert_eq!(
+        serde_json::from_value::<SolverId>("formula-first-harmonic".into()).unwrap(),
+        a
+    );
+    // Interned: the same text is the same pointer.
+    assert!(std::ptr::eq(a.as_str(), SolverId::formula("first-harmonic").as_str()));
+    let i = SolverId::from_str("imported-mujoco_rk4").unwrap();
+    assert_eq!(i.kind(), SolverKind::Imported);
+    assert_eq!(i, SolverId::imported("mujoco_rk4"));
+    // Run order: every built-in, then formulas by name, then imports by name.
+    let b = SolverId::formula("a-later-name-sorts-first");
+    let mut ids = vec![i, a, SolverId::SeriesSmallForcing, b, SolverId::Reference];
+    ids.sort();
+    assert_eq!(
+        ids,
+        [SolverId::Reference, SolverId::SeriesSmallForcing, b, a, i]
+    );
+    // Not ids: an empty name, a character outside [A-Za-z0-9_-], a name too long, no prefix.
+    for bad in [
+        "formula-",
+        "formula-a b",
+        "imported-x.csv",
+        &format!("formula-{}", "x".repeat(solidpend::spec::MAX_USER_NAME + 1)),
+        "first-harmonic",
+    ] {
+        assert!(SolverId::from_str(bad).is_err(), "{bad}");
+    }
+    assert!(SolverId::all().all(|id| !id.is_user()));
+}
+
+#[test]
+fn user_ids_have_distinct_styles_from_every_builtin() {
+    use solidpend::render::style;
+    let builtin: Vec<_> = SolverId::all().map(|id| style::of(id).rgb).collect();
+    for name in ["first-harmonic", "printed", "mine", "rk4-every-second", "a", "b"] {
+        for id in [SolverId::formula(name), SolverId::imported(name)] {
+            let st = style::of(id);
+            assert!(!builtin.contains(&st.rgb), "{id}: {:?}", st.rgb);
+            // Dark enough to read on white: no channel above 0.72 of full scale.
+            assert!(st.rgb.0.max(st.rgb.1).max(st.rgb.2) <= 184, "{id}");
+            assert_eq!(style::of(id), st, "a style is a function of the id");
+        }
+    }
+}
