@@ -161,16 +161,18 @@ pub(super) fn imports(
             },
             omega,
         };
-        let got = import::load(&request, |k| grid.time(k), grid.n_samples()).map_err(|e| InputError::Data {
-            file: c.file.to_string(),
-            key: format!("{key}.csv"),
-            data: r.csv.clone(),
-            at: match (e.line, e.column) {
-                (Some(l), Some(col)) => format!(":{l}:{col}"),
-                (Some(l), None) => format!(":{l}"),
-                _ => String::new(),
-            },
-            message: e.message,
+        let got = import::load(&request, |k| grid.time(k), grid.n_samples()).map_err(|e| {
+            InputError::Data {
+                file: c.file.to_string(),
+                key: format!("{key}.csv"),
+                data: r.csv.clone(),
+                at: match (e.line, e.column) {
+                    (Some(l), Some(col)) => format!(":{l}:{col}"),
+                    (Some(l), None) => format!(":{l}"),
+                    _ => String::new(),
+                },
+                message: e.message,
+            }
         })?;
         out.push(SolverSpec::Imported(Arc::new(ImportSpec {
             id: SolverId::imported(n),

@@ -30,4 +30,5 @@ mod series;
 mod streaming;
 mod sweep;
 mod sweep_data;
+mod user;
 mod validation;

@@ -111,7 +111,10 @@ fn user_ids_round_trip_and_run_after_every_builtin_in_name_order() {
         a
     );
     // Interned: the same text is the same pointer.
-    assert!(std::ptr::eq(a.as_str(), SolverId::formula("first-harmonic").as_str()));
+    assert!(std::ptr::eq(
+        a.as_str(),
+        SolverId::formula("first-harmonic").as_str()
+    ));
     let i = SolverId::from_str("imported-mujoco_rk4").unwrap();
     assert_eq!(i.kind(), SolverKind::Imported);
     assert_eq!(i, SolverId::imported("mujoco_rk4"));
@@ -140,7 +143,14 @@ fn user_ids_round_trip_and_run_after_every_builtin_in_name_order() {
 fn user_ids_have_distinct_styles_from_every_builtin() {
     use solidpend::render::style;
     let builtin: Vec<_> = SolverId::all().map(|id| style::of(id).rgb).collect();
-    for name in ["first-harmonic", "printed", "mine", "rk4-every-second", "a", "b"] {
+    for name in [
+        "first-harmonic",
+        "printed",
+        "mine",
+        "rk4-every-second",
+        "a",
+        "b",
+    ] {
         for id in [SolverId::formula(name), SolverId::imported(name)] {
             let st = style::of(id);
             assert!(!builtin.contains(&st.rgb), "{id}: {:?}", st.rgb);
