@@ -138,7 +138,7 @@ fn every_second_sample_interpolated_adds_no_more_than_the_stated_estimate() {
         };
         assert_eq!(spec.interpolation, method);
         let (added, estimate) = added_and_estimate(&a, id, &rk4.states);
-        eprintln!("every second, {method}: added {added:.3e?}, estimate {estimate:.3e?}");
+        eprintln!("every second, {method}: added {added:?}, estimate {estimate:?}");
         for q in 0..4 {
             assert!(
                 added[q] <= estimate[q],
@@ -172,7 +172,7 @@ fn a_file_on_a_grid_the_samples_do_not_share_is_interpolated_within_the_estimate
     ));
     let truth: Vec<[f64; 4]> = fine.states.iter().step_by(5).copied().collect();
     let (added, estimate) = added_and_estimate(&a, SolverId::imported("thirds"), &truth);
-    eprintln!("thirds, hermite: added {added:.3e?}, estimate {estimate:.3e?}");
+    eprintln!("thirds, hermite: added {added:?}, estimate {estimate:?}");
     for q in 0..4 {
         assert!(added[q] <= estimate[q], "q{q}: {added:?} > {estimate:?}");
     }
