@@ -19,6 +19,7 @@ pub mod analysis;
 pub mod claims;
 pub mod convergence;
 pub mod error;
+pub mod formula;
 pub mod model;
 pub mod output;
 pub mod periodic;

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[(&str, &[&str])] = &[
     ("error", &[]),
     ("model", &[]),
+    ("formula", &["model"]),
     ("spec", &["model"]),
     ("series", &["model", "spec"]),
     ("solvers", &["error", "model", "spec", "series"]),
