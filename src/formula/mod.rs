@@ -20,6 +20,7 @@
 
 mod ops;
 mod parse;
+mod tape;
 #[cfg(test)]
 mod tests;
 
@@ -29,6 +30,7 @@ use exmex::prelude::*;
 
 use crate::model::{Groups, Params};
 use parse::{Ast, Func};
+use tape::{Ins, Tape};
 
 /// The exmex expression type used throughout: f64, our operators, exmex's number literals.
 type Fx = FlatEx<f64, ops::Ops>;
@@ -51,20 +53,18 @@ pub struct Source<'a> {
 /// A compiled formula: every expression parsed and, where a rate is derived, differentiated.
 #[derive(Clone, Debug)]
 pub struct Formula {
-    /// Every node, each after the nodes it uses.
-    nodes: Vec<Node>,
-    /// How many value slots: the fixed variables, then one per node.
-    n_slots: usize,
-    /// The nodes that depend on time and are needed, in evaluation order (indices in `nodes`).
+    /// Every needed value and rate as register instructions.
+    tape: Tape,
+    /// The instructions that depend on time, in order (run at every `state`).
     timed: Vec<usize>,
-    /// The nodes that do not depend on time and are needed, in order (evaluated at `bind`).
+    /// The instructions that do not, in order (run once, at `bind`).
     fixed: Vec<usize>,
-    theta: usize,
-    phi: usize,
-    theta_dot: Rate,
-    phi_dot: Rate,
-    /// The most variables of any one exmex expression (the gather buffer's size).
-    max_vars: usize,
+    /// The needed lets ("let A1") and their registers, in dependency order: those that depend
+    /// on time, then those that do not.
+    lets_timed: Vec<(String, usize)>,
+    lets_fixed: Vec<(String, usize)>,
+    /// The registers of theta, phi, theta_dot, phi_dot.
+    out: [usize; 4],
 }
 
 /// An error in a formula: the full key path, the 1-based column in that expression string when it
@@ -146,22 +146,18 @@ enum Rate {
 /// One exmex expression and the value slot of each of its variables (in exmex's order).
 #[derive(Clone, Debug)]
 struct Expr {
-    f: Fx,
+    /// Boxed: exmex keeps its nodes inline, some 20 kB.
+    f: Box<Fx>,
     slots: Vec<usize>,
 }
 
 impl Expr {
     fn new(f: Fx, slot_of: &HashMap<String, usize>) -> Self {
         let slots = f.var_names().iter().map(|v| slot_of[v]).collect();
-        Expr { f, slots }
-    }
-
-    #[inline]
-    fn eval(&self, vals: &[f64], buf: &mut Vec<f64>) -> f64 {
-        buf.clear();
-        buf.extend(self.slots.iter().map(|&s| vals[s]));
-        // The slice matches the expression's variables by construction.
-        self.f.eval(buf).unwrap_or(f64::NAN)
+        Expr {
+            f: Box::new(f),
+            slots,
+        }
     }
 }
 
@@ -186,6 +182,8 @@ struct Node {
     rate: bool,
     /// The key of the expression it came from.
     key: String,
+    /// Its name in exmex's expressions (a let's name, `#3`, `@...theta`).
+    name: String,
 }
 
 impl Node {
@@ -336,6 +334,7 @@ impl Emitter {
                     timed: false,
                     rate: false,
                     key: self.key.clone(),
+                    name: name.clone(),
                 });
                 format!("{{{name}}}")
             }
@@ -366,7 +365,7 @@ impl Emitter {
             message: format!("exmex could not read the expression (as `{text}`): {e}"),
         })?;
         let expr = Expr::new(f, &self.slot_of);
-        let slot = self.new_slot(name);
+        let slot = self.new_slot(name.clone());
         self.nodes.push(Node {
             slot,
             kind: Kind::Expr(expr, Vec::new()),
@@ -374,6 +373,7 @@ impl Emitter {
             timed: false,
             rate: false,
             key: self.key.clone(),
+            name,
         });
         Ok(slot)
     }
@@ -577,7 +577,7 @@ impl Formula {
                 if !timed_slot(&nodes, s) {
                     continue;
                 }
-                let d = e.f.clone().partial(k).map_err(|x| FormulaError {
+                let d = (*e.f).clone().partial(k).map_err(|x| FormulaError {
                     key: nodes[i].key.clone(),
                     column: None,
                     message: format!(
@@ -591,55 +591,103 @@ impl Formula {
                 *p = partials;
             }
         }
-        let max_vars = nodes
+        // The tape: each needed node's value and rate as instructions, read from exmex's
+        // text of its expression and partials.
+        let mut tape = Tape::new();
+        let zero = tape.constant(0.0);
+        let one = tape.constant(1.0);
+        let mut val_reg: Vec<usize> = (0..VARIABLES.len() + nodes.len()).collect();
+        let mut rate_reg = vec![zero; val_reg.len()];
+        rate_reg[T] = one;
+        // d tau / dt = w, the register of the variable `w`.
+        rate_reg[TAU] = VARIABLES.iter().position(|v| *v == "w").unwrap();
+        let mut reg_of: HashMap<String, usize> = VARIABLES
             .iter()
-            .flat_map(|n| match &n.kind {
-                Kind::Expr(e, p) => std::iter::once(e.slots.len())
-                    .chain(p.iter().map(|(d, _)| d.slots.len()))
-                    .collect::<Vec<_>>(),
-                Kind::Call(..) => vec![],
-            })
-            .max()
-            .unwrap_or(0);
-        let (timed, fixed): (Vec<usize>, Vec<usize>) = (0..nodes.len())
-            .filter(|&i| needed[i])
-            .partition(|&i| nodes[i].timed);
+            .enumerate()
+            .map(|(i, v)| (v.to_string(), i))
+            .collect();
+        let mut lets_timed = Vec::new();
+        let mut lets_fixed = Vec::new();
+        for (i, node) in nodes.iter().enumerate() {
+            if !needed[i] {
+                continue;
+            }
+            let value = match &node.kind {
+                Kind::Expr(e, partials) => {
+                    let v = tape.expression(&e.f, &reg_of);
+                    if node.rate {
+                        let mut r = zero;
+                        for (d, s) in partials {
+                            let p = tape.expression(&d.f, &reg_of);
+                            let term = if *s == T {
+                                p
+                            } else {
+                                tape.push(Ins::Bin('*', p, rate_reg[*s]))
+                            };
+                            r = if r == zero {
+                                term
+                            } else {
+                                tape.push(Ins::Bin('+', r, term))
+                            };
+                        }
+                        rate_reg[node.slot] = r;
+                    }
+                    v
+                }
+                Kind::Call(f, x, y) => {
+                    let (vx, vy) = (val_reg[*x], val_reg[*y]);
+                    if node.rate {
+                        rate_reg[node.slot] =
+                            tape.push(Ins::CallRate(*f, [vx, vy, rate_reg[*x], rate_reg[*y]]));
+                    }
+                    tape.push(Ins::Call(*f, vx, vy))
+                }
+            };
+            val_reg[node.slot] = value;
+            reg_of.insert(node.name.clone(), value);
+            if let Some(label) = &node.label {
+                let list = if tape.is_timed(value) {
+                    &mut lets_timed
+                } else {
+                    &mut lets_fixed
+                };
+                list.push((label.clone(), value));
+            }
+        }
+        let rate = |r: Rate| match r {
+            Rate::Given(s) => val_reg[s],
+            Rate::Derived(s) => rate_reg[s],
+        };
+        let out = [val_reg[theta], val_reg[phi], rate(theta_dot), rate(phi_dot)];
+        let roots: Vec<usize> = out
+            .iter()
+            .copied()
+            .chain(lets_timed.iter().chain(&lets_fixed).map(|l| l.1))
+            .collect();
+        let (timed, fixed) = tape.schedule(&roots);
         Ok(Formula {
-            n_slots: VARIABLES.len() + nodes.len(),
-            nodes,
+            tape,
             timed,
             fixed,
-            theta,
-            phi,
-            theta_dot,
-            phi_dot,
-            max_vars,
+            lets_timed,
+            lets_fixed,
+            out,
         })
     }
 
     /// Binds the parameters (and the groups derived from them) once, for evaluation at many
     /// times: the lets that do not depend on time are evaluated here.
     pub fn bind(&self, p: &Params) -> Bound<'_> {
-        let mut vals = vec![0.0; self.n_slots];
-        vals[..VARIABLES.len()].copy_from_slice(&fixed_values(p));
-        let mut rates = vec![0.0; self.n_slots];
-        rates[T] = 1.0;
-        rates[TAU] = p.omega;
-        let mut b = Bound {
+        let mut regs = vec![0.0; self.tape.n_regs()];
+        regs[..VARIABLES.len()].copy_from_slice(&fixed_values(p));
+        self.tape.run(&self.fixed, &mut regs);
+        let fixed_error = first_non_finite(&self.lets_fixed, &regs);
+        Bound {
             f: self,
-            vals,
-            rates,
-            buf: Vec::with_capacity(self.max_vars),
+            regs,
             w: p.omega,
-            fixed_error: None,
-        };
-        for k in 0..self.fixed.len() {
-            if let Err(e) = b.step(self.fixed[k]) {
-                b.fixed_error = Some(e);
-                break;
-            }
+            fixed_error,
         }
-        b
     }
 
     /// The names of the variables a formula may use, for docs and messages, in a stable order:
@@ -712,81 +760,40 @@ fn let_order(lets: &[(&str, Ast)]) -> Result<Vec<usize>, (usize, usize, Vec<Stri
     Ok(order)
 }
 
+/// The first of `lets` whose register is not finite.
+fn first_non_finite(lets: &[(String, usize)], regs: &[f64]) -> Option<NonFinite> {
+    lets.iter()
+        .find(|(_, r)| !regs[*r].is_finite())
+        .map(|(label, r)| NonFinite {
+            quantity: label.clone(),
+            value: regs[*r],
+        })
+}
+
 /// A formula bound to one set of parameters, evaluated at many times without allocating.
 #[derive(Clone, Debug)]
 pub struct Bound<'f> {
     f: &'f Formula,
-    /// The value of every slot: variables, then nodes.
-    vals: Vec<f64>,
-    /// The time derivative of every slot (t: 1, tau: w, constants: 0).
-    rates: Vec<f64>,
-    /// The gather buffer for one expression's variables.
-    buf: Vec<f64>,
+    /// Every register: the variables (t and tau set at each `state`), then the instructions'.
+    regs: Vec<f64>,
     w: f64,
     /// A let that does not depend on time and is not finite: every `state` reports it.
     fixed_error: Option<NonFinite>,
 }
 
 impl Bound<'_> {
-    /// Evaluates node `i` (value, and rate when needed).
-    #[inline]
-    fn step(&mut self, i: usize) -> Result<(), NonFinite> {
-        let node = &self.f.nodes[i];
-        let v = match &node.kind {
-            Kind::Expr(e, _) => e.eval(&self.vals, &mut self.buf),
-            Kind::Call(f, x, y) => value_of_call(*f, self.vals[*x], self.vals[*y]),
-        };
-        self.vals[node.slot] = v;
-        if let Some(label) = &node.label
-            && !v.is_finite()
-        {
-            return Err(NonFinite {
-                quantity: label.clone(),
-                value: v,
-            });
-        }
-        if node.rate {
-            let r = match &node.kind {
-                Kind::Expr(_, partials) => {
-                    let mut r = 0.0;
-                    for (d, s) in partials {
-                        r += d.eval(&self.vals, &mut self.buf) * self.rates[*s];
-                    }
-                    r
-                }
-                Kind::Call(f, x, y) => rate_of_call(
-                    *f,
-                    self.vals[*x],
-                    self.vals[*y],
-                    self.rates[*x],
-                    self.rates[*y],
-                ),
-            };
-            self.rates[node.slot] = r;
-        }
-        Ok(())
-    }
-
     /// [theta, phi, theta_dot, phi_dot] (rad, rad, rad/s, rad/s) at time t (s).
     pub fn state(&mut self, t: f64) -> Result<[f64; 4], NonFinite> {
         if let Some(e) = &self.fixed_error {
             return Err(e.clone());
         }
-        self.vals[T] = t;
-        self.vals[TAU] = self.w * t;
-        for k in 0..self.f.timed.len() {
-            self.step(self.f.timed[k])?;
+        self.regs[T] = t;
+        self.regs[TAU] = self.w * t;
+        self.f.tape.run(&self.f.timed, &mut self.regs);
+        if let Some(e) = first_non_finite(&self.f.lets_timed, &self.regs) {
+            return Err(e);
         }
-        let rate = |r: Rate| match r {
-            Rate::Given(s) => self.vals[s],
-            Rate::Derived(s) => self.rates[s],
-        };
-        let out = [
-            self.vals[self.f.theta],
-            self.vals[self.f.phi],
-            rate(self.f.theta_dot),
-            rate(self.f.phi_dot),
-        ];
+        let out = self.f.out.map(|r| self.regs[r]);
         for (q, v) in ["theta", "phi", "theta_dot", "phi_dot"].iter().zip(out) {
             if !v.is_finite() {
                 return Err(NonFinite {

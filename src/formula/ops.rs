@@ -63,3 +63,11 @@ pub(super) fn repr(f: Func) -> &'static str {
         }
     }
 }
+
+/// Whether exmex has `f` as a unary operator (and differentiates it).
+pub(super) fn is_exmex_unary(f: Func) -> bool {
+    !matches!(
+        f,
+        Func::Abs | Func::Pow | Func::Min | Func::Max | Func::Atan2
+    )
+}

@@ -15,7 +15,7 @@
 //! ```
 
 /// A function a formula may call.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(super) enum Func {
     Sin,
     Cos,
