@@ -2,7 +2,9 @@
 //! evaluated per sample (theta 18, phi 9, the time-dependent let E 7; the lets A1, B1, P1, Q1
 //! on the groups only are evaluated once, at bind), with both rates derived (the exact total
 //! time derivatives through exmex's partials and the chain rule over the lets), at 10^6 times,
-//! bound once. The target is under 0.5 s on one core for the 10^6 states.
+//! bound once. The target is under 0.5 s on one core for the 10^6 states (measured 0.18 s; with
+//! exmex evaluating each expression and partial itself it was 0.69 s, which is why the engine
+//! runs its own tape), and the one-off compile.
 
 use std::hint::black_box;
 

@@ -3,7 +3,7 @@
 //! once ([`Formula::compile`]), bound to the parameters once ([`Formula::bind`]) and evaluated at
 //! many times ([`Bound::state`]).
 //!
-//! The syntax is read by [`parse`] (columns and plain-English errors); each expression is then
+//! The syntax is read by `parse` (columns and plain-English errors); each expression is then
 //! handed to the `exmex` crate fully parenthesised, which evaluates it and takes its symbolic
 //! partial derivatives. A rate the user did not write is the exact total time derivative,
 //!
@@ -15,8 +15,12 @@
 //! every partial an exmex expression: no finite difference anywhere. Parameters and groups are
 //! constants. exmex has no derivative for `abs`, `min`, `max` and `atan2`; each call of those is
 //! lifted out into an internal node whose arguments are nodes too, and its rate is the chain rule
-//! written here ([`rate_of_call`]); `pow(x, y)` is `x^y`, which exmex differentiates. A let
-//! (or internal node) that depends neither on `t` nor on `tau` is evaluated once, at `bind`.
+//! written here (`rate_of_call`); `pow(x, y)` is `x^y`, which exmex differentiates.
+//!
+//! Evaluation runs on a `tape` of register instructions read from exmex's text of every
+//! expression and partial (each checked against exmex's own evaluation at compile time):
+//! shared sub-expressions are computed once per sample, and everything that depends neither on
+//! `t` nor on `tau` (the lets on the groups, say) once, at `bind`.
 
 mod ops;
 mod parse;
