@@ -10,9 +10,9 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[(&str, &[&str])] = &[
     ("error", &[]),
     ("model", &[]),
+    ("formula", &["model"]),
     ("spec", &["model"]),
     ("series", &["model", "spec"]),
-    ("formula", &["model"]),
     ("import", &[]),
     ("solvers", &["error", "model", "spec", "series", "formula"]),
     (
