@@ -177,3 +177,96 @@ fn a_file_on_a_grid_the_samples_do_not_share_is_interpolated_within_the_estimate
         assert!(added[q] <= estimate[q], "q{q}: {added:?} > {estimate:?}");
     }
 }
+
+/// The `[solvers.formula.<name>]` table (with its `.let`) of `scenarios/your-model.toml`.
+fn shipped_formula(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/your-model.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let table: toml::Table = text.parse().unwrap();
+    let f = &table["solvers"]["formula"][name];
+    let mut out = toml::Table::new();
+    let mut formula = toml::Table::new();
+    formula.insert(name.into(), f.clone());
+    let mut solvers = toml::Table::new();
+    solvers.insert("formula".into(), formula.into());
+    out.insert("solvers".into(), solvers.into());
+    toml::to_string(&out).unwrap()
+}
+
+/// `scenarios/<stem>.toml` with the formula tables `tables` added.
+fn shipped_with(stem: &str, tables: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{stem}.toml"));
+    let mut table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+    let extra: toml::Table = tables.parse().unwrap();
+    let solvers = table["solvers"].as_table_mut().unwrap();
+    solvers.insert("formula".into(), extra["solvers"]["formula"].clone());
+    Scenario::parse(&toml::to_string(&table).unwrap(), stem, Some(stem))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_printed_series_typed_in_as_a_formula_is_series_printed_rates_included() {
+    for stem in ["paper-h200", "paper-h50"] {
+        let sc = shipped_with(stem, &shipped_formula("printed"));
+        let prepared = analysis::prepare(sc.clone(), Some(&[])).unwrap();
+        let problem = prepared.problem();
+        let run = |id| solidpend::solvers::run(sc.find_solver(id).unwrap(), &problem).unwrap();
+        let (typed, built_in) = (
+            run(SolverId::formula("printed")),
+            run(SolverId::SeriesPrinted),
+        );
+        assert_eq!(typed.states.len(), sc.time.n_samples());
+        let mut worst = [0.0_f64; 4];
+        for (x, y) in typed.states.iter().zip(&built_in.states) {
+            for q in 0..4 {
+                worst[q] = worst[q].max((x[q] - y[q]).abs());
+            }
+        }
+        eprintln!("{stem}: formula-printed vs series-printed, max |difference| {worst:?}");
+        // Two implementations of the same trigonometric polynomial, summed in different
+        // orders: the angles (of 5e-3 rad at most) agree to rounding, 1e-13 rad is the issue's
+        // bound; the rates, 1e-13 rad/s.
+        for (q, w) in worst.iter().enumerate() {
+            assert!(*w <= 1e-13, "{stem}: quantity {q} differs by {w:e}");
+        }
+    }
+}
+
+#[test]
+fn initial_from_a_formula_starts_the_integrators_on_its_state_at_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = rod(0.05, &shipped_formula("first-harmonic"))
+        .replace("from = \"periodic\"", "from = \"formula-first-harmonic\"");
+    let sc = parse(&text, dir.path());
+    let prepared = analysis::prepare(sc.clone(), None).unwrap();
+    // theta = Ts sin(tau), phi = Ps sin(tau): at t = 0 the angles vanish and the rates are
+    // w Ts and w Ps, with Ts, Ps as docs/your-model.md derives them.
+    let g = &sc.groups;
+    let w = sc.params.omega;
+    let d1 = g.resonance[0];
+    let ts = g.eps * g.delta * (g.big_omega2 - 1.0 + g.mu) / d1;
+    let ps = g.mu * g.delta * g.omega_n2 / d1;
+    let x = prepared.initial;
+    assert_eq!(x[..2], [0.0, 0.0]);
+    assert!((x[2] - w * ts).abs() <= 1e-15 * (w * ts).abs(), "{x:?}");
+    assert!((x[3] - w * ps).abs() <= 1e-15 * (w * ps).abs(), "{x:?}");
+}
+
+#[test]
+fn a_formula_that_is_not_finite_fails_alone_naming_the_time_quantity_and_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = rod(
+        0.05,
+        "[solvers.formula.pole]\ntheta = \"1 / (t - 0.5)\"\nphi = \"0\"\n",
+    );
+    let a = analyse(parse(&text, dir.path()));
+    let f = &a.failed[0];
+    assert_eq!(f.solver.to_string(), "formula-pole");
+    assert_eq!(f.t_s, 0.5);
+    assert!(
+        f.message.contains("theta") && f.message.contains("inf"),
+        "{}",
+        f.message
+    );
+    assert!(a.find(SolverId::Rk4).is_some(), "rk4 is still reported");
+}
