@@ -270,3 +270,74 @@ fn a_formula_that_is_not_finite_fails_alone_naming_the_time_quantity_and_value()
     );
     assert!(a.find(SolverId::Rk4).is_some(), "rk4 is still reported");
 }
+
+#[test]
+fn a_sweep_with_a_formula_gives_at_each_point_what_a_run_of_that_point_gives() {
+    use solidpend::sweep::{self, Status, rows};
+    let dir = tempfile::tempdir().unwrap();
+    // The first harmonic over eps, and a formula with a pole at eps = 50: that point's row of
+    // `pole` is `failed`, the others are measured.
+    let base = rod(
+        0.05,
+        &format!(
+            "{}[solvers.formula.pole]\ntheta = \"delta / (eps - 50) * sin(tau)\"\nphi = \"0\"\n",
+            shipped_formula("first-harmonic")
+        ),
+    )
+    .replace("duration = 90.0", "duration = 9.0");
+    std::fs::write(dir.path().join("base.toml"), base).unwrap();
+    let file = dir.path().join("eps.toml");
+    std::fs::write(
+        &file,
+        "name = \"eps\"\nbase = \"base.toml\"\n\
+         solvers = [\"formula-first-harmonic\", \"formula-pole\"]\n\
+         [[axis]]\nkey = \"eps\"\nvalues = [50.0, 200.0, 400.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    assert_cmd::Command::cargo_bin("solidpend")
+        .unwrap()
+        .args([
+            "sweep",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let plan = sweep::plan(sweep::read(&file).unwrap()).unwrap();
+    let bytes = std::fs::read(out.join("eps/points.csv")).unwrap();
+    let got = rows::decode(&plan.sweep, &bytes, "points.csv").unwrap();
+    let row = |p: usize, id: SolverId| {
+        got.iter()
+            .find(|r| r.point == p && r.solver == id)
+            .unwrap_or_else(|| panic!("no row for {id} at point {p}"))
+    };
+    let (harmonic, pole) = (
+        SolverId::formula("first-harmonic"),
+        SolverId::formula("pole"),
+    );
+    let failed = row(1, pole);
+    assert_eq!(failed.status, Status::Failed);
+    assert!(failed.message.contains("theta"), "{}", failed.message);
+    for p in 1..=3 {
+        let a = analyse(plan.point(p).scenario);
+        for id in [harmonic, pole] {
+            let r = row(p, id);
+            let Some(c) = a.find(id) else {
+                assert_eq!((p, id, r.status), (1, pole, Status::Failed));
+                continue;
+            };
+            assert_eq!(r.status, Status::Ok, "{id} at {p}");
+            let e = r.errors.as_ref().unwrap();
+            for q in Quantity::ALL {
+                // points.csv holds the shortest text of each double: the same bits.
+                assert_eq!(
+                    e.max_abs[q.index()].to_bits(),
+                    c.error.get(q).max_abs.to_bits(),
+                    "{id} at {p}, {q}"
+                );
+            }
+        }
+    }
+}
