@@ -130,7 +130,7 @@ pub fn settings(a: &Analysis) -> Table {
                     i.angles,
                     match i.interpolation {
                         Interpolation::Exact => "on the sample grid as given".to_string(),
-                        m => format!("{m} interpolation"),
+                        m => format!("interpolated: {}", m.describe()),
                     }
                 ),
             ),

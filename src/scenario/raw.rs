@@ -215,9 +215,33 @@ pub struct RawFormula {
     pub phi: String,
     pub theta_dot: Option<String>,
     pub phi_dot: Option<String>,
-    /// `[solvers.formula.<name>.let]`: named sub-expressions.
-    #[serde(rename = "let")]
-    pub lets: Option<BTreeMap<String, String>>,
+    /// `[solvers.formula.<name>.let]`: named sub-expressions, in the order written.
+    #[serde(rename = "let", default)]
+    pub lets: Lets,
+}
+
+/// A `let` table's entries in the order the file writes them (a map would sort them).
+#[derive(Debug, Default)]
+pub struct Lets(pub Vec<(String, String)>);
+
+impl<'de> Deserialize<'de> for Lets {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Lets;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a table of named expressions (`A1 = \"delta * eps\"`)")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Lets, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = map.next_entry::<String, String>()? {
+                    out.push((k, v));
+                }
+                Ok(Lets(out))
+            }
+        }
+        d.deserialize_map(V)
+    }
 }
 
 /// `[solvers.imported.<name>]`: a trajectory from a CSV file.

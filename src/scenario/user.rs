@@ -42,12 +42,7 @@ pub(super) fn formulas(
     for (n, f) in raw {
         name(c, "formula", n)?;
         let key = format!("solvers.formula.{n}");
-        let lets: Vec<(String, String)> = f
-            .lets
-            .iter()
-            .flatten()
-            .map(|(k, v)| (k.clone(), v.clone()))
-            .collect();
+        let lets = f.lets.0.clone();
         let source = Source {
             key: &key,
             theta: &f.theta,

@@ -546,6 +546,17 @@ pub enum Interpolation {
     Spline,
 }
 
+impl Interpolation {
+    /// The method as a report names it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Interpolation::Exact => "none (the file's own values at the sample times)",
+            Interpolation::Hermite => "cubic Hermite on the file's angles and rates",
+            Interpolation::Spline => "not-a-knot cubic spline (rates: its derivative)",
+        }
+    }
+}
+
 /// An imported trajectory, read and checked when the scenario was validated, already on the
 /// scenario's sample grid.
 #[derive(Clone, Debug, PartialEq, Serialize)]

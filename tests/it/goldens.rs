@@ -16,7 +16,13 @@ use solidpend::render::{self, Invocation, RUN_FILE};
 use crate::helpers::shipped_analysis;
 
 /// The scenarios whose reports are committed (reports/README.md gives the command).
-pub const SHIPPED_REPORTS: [&str; 4] = ["paper-h50", "paper-h200", "paper-h400", "paper-flywheel"];
+pub const SHIPPED_REPORTS: [&str; 5] = [
+    "paper-h50",
+    "paper-h200",
+    "paper-h400",
+    "paper-flywheel",
+    "your-model",
+];
 
 /// Relative tolerance for numbers when the bytes differ: a last-digit difference of a libm.
 const NUMBER_RTOL: f64 = 1e-9;

@@ -64,7 +64,7 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
             sig(rel),
             sig(a.amplitudes[q.index()]),
             q.unit(),
-            user_sentence(&c.run.spec),
+            user_sentence(c),
         ));
     }
     if let (Some(d), Some(ode), Some(series)) = (
@@ -98,8 +98,8 @@ pub fn sentences(a: &Analysis) -> Vec<String> {
 
 /// What a user's solver is, said after its verdict: a formula's expressions, an imported
 /// file's name, hash and interpolation with its estimated error. Empty for the others.
-pub fn user_sentence(spec: &SolverSpec) -> String {
-    match spec {
+pub fn user_sentence(c: &Compared) -> String {
+    match &c.run.spec {
         SolverSpec::Formula(f) => format!(
             " Its formula{}: {}.",
             f.description
@@ -115,22 +115,46 @@ pub fn user_sentence(spec: &SolverSpec) -> String {
                         .to_string()
                 }
                 m => format!(
-                    "it was put on the sample grid by {m} interpolation, whose error is \
+                    "it was put on the sample grid by interpolation ({}), whose error is \
                      estimated at {} rad in theta, {} rad in phi, {} rad/s in theta' and {} \
-                     rad/s in phi' ({})",
+                     rad/s in phi': {}",
+                    m.describe(),
                     sig(i.estimate[0]),
                     sig(i.estimate[1]),
                     sig(i.estimate[2]),
                     sig(i.estimate[3]),
-                    i.estimate_method
+                    lowercase_first(i.estimate_method.trim_end_matches('.'))
                 ),
             };
+            let within: Vec<String> = Quantity::ALL
+                .iter()
+                .filter(|q| c.error.get(**q).max_abs <= i.estimate[q.index()])
+                .map(|q| q.to_string())
+                .collect();
+            let judged = if within.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " In {} its difference from the reference is within that estimate, so the \
+                     comparison there measures the sampling of the file as much as the result \
+                     in it.",
+                    within.join(", ")
+                )
+            };
             format!(
-                " It was read from {} (SHA-256 {}, {} rows); {how}.",
+                " It was read from {} (SHA-256 {}, {} rows); {how}.{judged}",
                 i.file, i.sha256, i.rows
             )
         }
         _ => String::new(),
+    }
+}
+
+fn lowercase_first(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_lowercase().chain(c).collect(),
+        None => String::new(),
     }
 }
 
