@@ -53,9 +53,12 @@ pub(super) fn formulas(
         };
         if let Err(e) = Formula::compile(&source) {
             let expression = expression_at(f, &lets, &key, &e.key);
+            // The compiler's messages name the column where they have one.
             let rule = match e.column {
-                Some(col) => format!("column {col}: {}", e.message),
-                None => e.message,
+                Some(col) if !e.message.contains("column") => {
+                    format!("column {col}: {}", e.message)
+                }
+                _ => e.message,
             };
             return Err(c.invalid(&e.key, format!("{expression:?}"), rule));
         }

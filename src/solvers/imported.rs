@@ -1,7 +1,7 @@
 //! An imported trajectory as a solver (`imported-<name>`): the states were read from the
-//! user's CSV file and put on the sample grid when the scenario was validated
-//! (`crate::import`), so running it only hands them on. It has no diagnostics: a file gives
-//! angles and rates, not the string's tension.
+//! user's CSV file and put on the sample grid when the scenario was validated (by the `import`
+//! module), so running it only hands them on. It has no diagnostics: a file gives angles and
+//! rates, not the string's tension.
 
 use std::sync::Arc;
 

@@ -50,7 +50,7 @@ fn corpus(under: &str) -> Vec<(PathBuf, String)> {
 #[test]
 fn every_file_of_the_corpus_is_refused_with_its_message() {
     let files = corpus("");
-    assert!(files.len() >= 40, "the corpus holds {} files", files.len());
+    assert!(files.len() >= 81, "the corpus holds {} files", files.len());
     refused_with_their_messages("run", &files);
 }
 

@@ -341,3 +341,45 @@ fn a_sweep_with_a_formula_gives_at_each_point_what_a_run_of_that_point_gives() {
         }
     }
 }
+
+#[test]
+fn a_fifo_and_a_file_over_the_size_limit_are_refused_before_reading_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.csv");
+    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: mkfifo reads a NUL-terminated path and touches nothing else.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    // A sparse file one byte past the limit: its listed size is what is refused.
+    let big = dir.path().join("big.csv");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(solidpend::import::MAX_BYTES + 1)
+        .unwrap();
+    for (file, expect) in [
+        ("pipe.csv", "pipe.csv: not a regular file".to_string()),
+        (
+            "big.csv",
+            format!("at most {}", solidpend::import::MAX_BYTES),
+        ),
+    ] {
+        let scenario = dir.path().join(format!("{file}.toml"));
+        std::fs::write(&scenario, rod(0.05, &imported_table("x", file))).unwrap();
+        let out = dir.path().join("out");
+        // A FIFO opened for reading would block until a writer came: a hang fails the test by
+        // its timeout, not by an assertion.
+        let assert = assert_cmd::Command::cargo_bin("solidpend")
+            .unwrap()
+            .args([
+                "run",
+                scenario.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .timeout(std::time::Duration::from_secs(60))
+            .assert()
+            .code(2);
+        let err = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+        assert!(err.contains(&expect), "{file}: {err}");
+        assert!(!out.exists(), "{file}: something was written");
+    }
+}
