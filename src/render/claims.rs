@@ -157,7 +157,7 @@ pub fn sentence(ledger: &Ledger, j: &Judged) -> String {
     )
 }
 
-/// The headline: how many claims hold in each world ("Of the paper's 19 checked claims, 7
+/// The headline: how many claims hold in each world ("Of the 19 checked claims, 7
 /// hold in the physics, 12 in the paper's ODE and 9 in the printed series.").
 pub fn headline(ledger: &Ledger) -> String {
     let per: Vec<String> = ledger
@@ -179,10 +179,7 @@ pub fn headline(ledger: &Ledger) -> String {
         1 => per[0].clone(),
         n => format!("{} and {}", per[..n - 1].join(", "), per[n - 1]),
     };
-    format!(
-        "Of the paper's {} checked claims, {list}.",
-        ledger.judged.len()
-    )
+    format!("Of the {} checked claims, {list}.", ledger.judged.len())
 }
 
 fn table(ledger: &Ledger) -> Table {
@@ -361,7 +358,10 @@ fn markdown(ledger: &Ledger, figs: &[(String, String)]) -> String {
             let _ = writeln!(s, "- {}", unchecked(u));
         }
     }
-    s.push_str("\n## Figures\n\n");
+    // Only a trend across scenarios has a figure: a ledger of one scenario has none.
+    if !figs.is_empty() {
+        s.push_str("\n## Figures\n\n");
+    }
     for (name, _) in figs {
         let _ = writeln!(s, "![{name}]({name})");
     }
@@ -397,7 +397,9 @@ fn html(ledger: &Ledger, figs: &[(String, String)]) -> String {
         }
         s.push_str("</ul>\n");
     }
-    s.push_str("<h2 id=\"figures\">Figures</h2>\n");
+    if !figs.is_empty() {
+        s.push_str("<h2 id=\"figures\">Figures</h2>\n");
+    }
     for (name, _) in figs {
         let _ = writeln!(
             s,

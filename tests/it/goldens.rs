@@ -8,7 +8,7 @@
 //! 1e-9 relative, so that a platform whose libm differs in a last digit still passes while any
 //! other change fails with the first differing token.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use solidpend::output::{Kind, MARKER};
 use solidpend::render::{self, Invocation, RUN_FILE};
@@ -201,11 +201,19 @@ fn the_golden_comparison_tells_numbers_from_text() {
 }
 
 #[test]
-fn the_committed_claims_ledger_regenerates() {
-    // `solidpend claims claims/paper.toml --out reports` (run from the repository root, which
-    // is also where cargo runs the tests, so the file is named alike).
+fn the_committed_claims_ledgers_regenerate() {
+    for name in ["paper", "your-model"] {
+        assert_ledger_regenerates(name);
+    }
+}
+
+/// `solidpend claims claims/<name>.toml --out reports` (run from the repository root, which
+/// is also where cargo runs the tests, so the file is named alike) rewrites
+/// `reports/claims-<name>` with the same bytes.
+fn assert_ledger_regenerates(name: &str) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let file = Path::new("claims/paper.toml");
+    let file = PathBuf::from(format!("claims/{name}.toml"));
+    let file = file.as_path();
     assert!(root.join(file).is_file());
     let spec = solidpend::claims::read(&root.join(file)).unwrap();
     let spec = solidpend::claims::ClaimsFile {
@@ -213,7 +221,7 @@ fn the_committed_claims_ledger_regenerates() {
         ..spec
     };
     let ledger = solidpend::claims::evaluate(spec, &|_| {}).unwrap();
-    let folder = root.join("reports/claims-paper");
+    let folder = root.join(format!("reports/claims-{name}"));
     assert_marker(&folder, Kind::Claims);
     let mut on_disk: Vec<String> = std::fs::read_dir(&folder)
         .unwrap()
@@ -224,11 +232,14 @@ fn the_committed_claims_ledger_regenerates() {
     let files = render::claims::files(&ledger);
     let mut rendered: Vec<String> = files.iter().map(|(f, _)| f.clone()).collect();
     rendered.sort();
-    assert_eq!(on_disk, rendered, "reports/claims-paper holds other files");
+    assert_eq!(on_disk, rendered, "reports/claims-{name} holds other files");
     for (name, bytes) in files {
         let golden = std::fs::read_to_string(folder.join(&name)).unwrap();
         if let Some(d) = difference(&golden, std::str::from_utf8(&bytes).unwrap()) {
-            panic!("reports/claims-paper/{name} does not regenerate ({d})");
+            panic!(
+                "reports/claims-{}/{name} does not regenerate ({d})",
+                ledger.name
+            );
         }
     }
 }

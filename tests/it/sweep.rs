@@ -605,7 +605,7 @@ values = [0.0125, 0.00625, 0.003125, 0.0015625]
 #[test]
 fn slow_the_shipped_sweeps_regenerate_their_committed_reports() {
     let dir = tempfile::tempdir().unwrap();
-    for name in ["series-validity", "engine-dt"] {
+    for name in ["series-validity", "engine-dt", "first-harmonic"] {
         let file = root().join("sweeps").join(format!("{name}.toml"));
         run_sweep(&file, dir.path(), &[]).success();
         let committed = root().join("reports/sweeps").join(name);
