@@ -383,3 +383,87 @@ fn a_fifo_and_a_file_over_the_size_limit_are_refused_before_reading_them() {
         assert!(!out.exists(), "{file}: something was written");
     }
 }
+
+#[test]
+fn summary_json_carries_the_formula_text_and_the_files_hash() {
+    let a = crate::helpers::shipped_analysis("your-model");
+    let v = solidpend::render::summary::value(a);
+    let solvers = v["solvers"].as_array().unwrap();
+    let of = |id: &str| {
+        solvers
+            .iter()
+            .find(|s| s["id"] == id)
+            .unwrap_or_else(|| panic!("no {id} in summary.json"))
+    };
+    let f = &of("formula-first-harmonic")["config"];
+    assert_eq!(f["kind"], "formula");
+    assert_eq!(f["theta"], "Ts * sin(tau)");
+    assert_eq!(f["lets"][0]["name"], "Ts");
+    assert_eq!(
+        f["lets"][0]["expression"],
+        "eps * delta * (Omega^2 - 1 + mu) / D1"
+    );
+    let i = &of("imported-rk4-every-second")["config"];
+    assert_eq!(i["kind"], "imported");
+    assert_eq!(i["file"], "your-model/rk4-every-second.csv");
+    assert_eq!(i["interpolation"], "hermite");
+    // The hash of the committed file, computed here independently of the importer.
+    use sha2::Digest as _;
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/your-model/rk4-every-second.csv"),
+    )
+    .unwrap();
+    let hex: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    assert_eq!(i["sha256"], hex);
+}
+
+#[test]
+fn solvers_selects_a_formula_and_a_sweep_refuses_an_imported_base() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let scenario = root.join("scenarios/your-model.toml");
+    assert_cmd::Command::cargo_bin("solidpend")
+        .unwrap()
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--solvers",
+            "formula-first-harmonic",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .assert()
+        .success();
+    let folder = out.join("your-model");
+    assert!(folder.join("formula-first-harmonic.csv").is_file());
+    assert!(!folder.join("formula-printed.csv").exists());
+    let sweep = dir.path().join("s.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "name = \"s\"\nbase = {:?}\nsolvers = [\"rk4\"]\n[[axis]]\nkey = \"eps\"\nvalues = [100.0, 200.0]\n",
+            scenario.display().to_string()
+        ),
+    )
+    .unwrap();
+    let assert = assert_cmd::Command::cargo_bin("solidpend")
+        .unwrap()
+        .args([
+            "sweep",
+            sweep.to_str().unwrap(),
+            "--out",
+            dir.path().join("sw").to_str().unwrap(),
+        ])
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+    assert!(
+        err.contains("solvers.imported.rk4-every-second")
+            && err.contains("a sweep cannot use an imported trajectory"),
+        "{err}"
+    );
+    assert!(!dir.path().join("sw").exists());
+}
