@@ -243,7 +243,12 @@ fn slow_reports_render_in_a_real_browser() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for name in crate::goldens::SHIPPED_REPORTS {
         let mut sections = SECTIONS.to_vec();
-        sections.extend(["convergence", "errata"]);
+        // Every shipped report has the paper's errata; the ones that ask for a study, its
+        // section (your-model runs none).
+        sections.push("errata");
+        if crate::helpers::shipped(name).convergence_levels.is_some() {
+            sections.push("convergence");
+        }
         check_in_browser(
             &root.join(format!("reports/{name}/report.html")),
             name,
