@@ -100,6 +100,11 @@ pub struct NonFinite {
 /// The names a formula may use besides its lets: time, the parameters, the groups (as
 /// `solidpend explain` names them) and the two constants, in this order. The slot of each in
 /// the value array is its index here.
+/// The stack of the thread a formula is compiled on, bytes: measured, a 64-deep tree's
+/// derivatives need (`tests/it/user.rs`: a 64-term sum and sin nested 60 deep, compiled from a 2 MiB thread); reserved, not committed,
+/// until used.
+const COMPILE_STACK: usize = 256 << 20;
+
 const VARIABLES: &[&str] = &[
     "t", "tau", "g", "l", "h", "m", "J", "a", "b", "w", "eps", "delta", "sigma", "mu", "gamma",
     "omega_n", "Omega", "nu_slow", "nu_fast", "D1", "D2", "D3", "pi", "e",
@@ -387,6 +392,25 @@ impl Formula {
     /// Parses and checks every expression of `src`, orders the lets by dependency, and takes the
     /// partial derivatives the rates that were not given need.
     pub fn compile(src: &Source) -> Result<Formula, FormulaError> {
+        // The parser and exmex's derivatives recurse through the tree: on a thread of its own
+        // with a stack sized for the deepest tree allowed, whichever thread (a rayon worker has
+        // 2 MiB) asks.
+        std::thread::scope(|s| {
+            std::thread::Builder::new()
+                .name("formula-compile".into())
+                .stack_size(COMPILE_STACK)
+                .spawn_scoped(s, || Formula::compile_here(src))
+                .map_err(|e| FormulaError {
+                    key: src.key.to_string(),
+                    column: None,
+                    message: format!("cannot start the thread that compiles it: {e}"),
+                })?
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        })
+    }
+
+    fn compile_here(src: &Source) -> Result<Formula, FormulaError> {
         let err = |key: String, (column, message): (Option<usize>, String)| FormulaError {
             key,
             column,

@@ -75,7 +75,27 @@ pub(super) enum Ast {
     Call(Func, Vec<Ast>),
 }
 
+/// The longest expression read, characters: ten times the printed series' longest (113), far
+/// below what would make the parser or exmex's derivatives slow (measured: 1000 nested signs
+/// took 0.28 s, 4000 took 12.5 s).
+pub(super) const MAX_CHARS: usize = 2000;
+/// The deepest expression tree compiled: a sum of n terms is n deep. The derivatives recurse
+/// through the tree in exmex with large frames (a 23-term sum overflowed a 2 MiB thread stack),
+/// so a tree this deep is compiled on a thread of [`super::COMPILE_STACK`] bytes; a longer sum
+/// is split into lets, each its own tree.
+pub(super) const MAX_DEPTH: usize = 64;
+
 impl Ast {
+    /// The depth of the tree (a leaf is 1).
+    pub(super) fn depth(&self) -> usize {
+        1 + match self {
+            Ast::Num(_) | Ast::Name(..) => 0,
+            Ast::Neg(a) => a.depth(),
+            Ast::Bin(_, a, b) => a.depth().max(b.depth()),
+            Ast::Call(_, args) => args.iter().map(Ast::depth).max().unwrap_or(0),
+        }
+    }
+
     /// Every name used, with its column, in the order written.
     pub(super) fn names(&self, out: &mut Vec<(String, usize)>) {
         match self {
@@ -405,11 +425,29 @@ pub(super) fn parse(text: &str) -> Result<Ast, SyntaxError> {
     if text.trim().is_empty() {
         return Err((None, "is empty; expected an expression".into()));
     }
+    let chars = text.chars().count();
+    if chars > MAX_CHARS {
+        return Err((
+            None,
+            format!(
+                "is {chars} characters long; an expression may have at most {MAX_CHARS}: split \
+                 it into lets"
+            ),
+        ));
+    }
     let toks = tokenize(text)?;
     let mut p = Parser { toks, pos: 0 };
     let ast = p.sum()?;
     let col = p.col();
     match p.peek() {
+        Tok::End if ast.depth() > MAX_DEPTH => Err((
+            None,
+            format!(
+                "nests {} levels deep (a sum of n terms is n deep); an expression may nest at \
+                 most {MAX_DEPTH}: split it into lets",
+                ast.depth()
+            ),
+        )),
         Tok::End => Ok(ast),
         Tok::Close => Err((
             Some(col),

@@ -206,7 +206,7 @@ pub fn load(
         TimeVar::T => format!("t = {t_s} s"),
         TimeVar::Tau => format!("tau = {} (t = {t_s} s)", t_s * req.omega),
     };
-    let needs = format!("the run needs t = {start} s to {end} s (to {tol:e} s)");
+    let needs = format!("the run needs t = {start} s to {end} s (to {:.1e} s)", tol);
     if n_samples > 0 && first > start + tol {
         return Err(err(
             Some(table.lines.0),

@@ -301,7 +301,11 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
         TimeVar::T => "the time t",
         TimeVar::Tau => "the time tau = w t",
     };
-    let i_t = need(c.time, time_word, "time")?;
+    let time_key = match req.time {
+        TimeVar::T => "t",
+        TimeVar::Tau => "tau",
+    };
+    let i_t = need(c.time, time_word, time_key)?;
     let i_theta = need(c.theta, "theta", "theta")?;
     let i_phi = need(c.phi, "phi", "phi")?;
     let rate_cols = match (find(c.theta_dot, "theta_dot")?, find(c.phi_dot, "phi_dot")?) {

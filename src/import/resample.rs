@@ -223,9 +223,8 @@ pub(super) fn resample(
                 on_grid(&hermite, grid, n, |k, (v, _)| states[k][q] = v);
                 let against_spline = max_diff(&hermite, &spline, grid, n, true)[0];
                 drop(m);
-                let rc = every_second(r);
                 let halved = {
-                    let yc = every_second(y);
+                    let (yc, rc) = (every_second(y), every_second(r));
                     let coarse = Cubic {
                         x: &tc,
                         y: &yc,
@@ -234,10 +233,13 @@ pub(super) fn resample(
                     max_diff(&hermite, &coarse, grid, n, true)[0] * VALUE_SCALE
                 };
                 estimate[q] = against_spline.max(halved);
-                // The rates: their own not-a-knot spline.
+                // The rates: their own not-a-knot spline. The coarse copy of the rates is made
+                // again after the fine slopes rather than kept across them: their solve is this
+                // import's peak (columns, states, slopes and the solver's scratch).
                 let mr = not_a_knot_slopes(t, r);
                 let rate = Cubic { x: t, y: r, m: &mr };
                 on_grid(&rate, grid, n, |k, (v, _)| states[k][q + 2] = v);
+                let rc = every_second(r);
                 let mrc = not_a_knot_slopes(&tc, &rc);
                 let rate_coarse = Cubic {
                     x: &tc,

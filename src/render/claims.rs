@@ -134,12 +134,18 @@ pub fn sentence(ledger: &Ledger, j: &Judged) -> String {
         });
     }
     if !undecided.is_empty() {
-        let why: Vec<String> = j
+        // Each reason once, however many worlds give it.
+        let mut why: Vec<String> = Vec::new();
+        for note in j
             .worlds
             .iter()
             .filter(|(_, r)| r.holds.is_none())
             .filter_map(|(_, r)| r.note.clone())
-            .collect();
+        {
+            if !why.contains(&note) {
+                why.push(note);
+            }
+        }
         let why = if why.is_empty() {
             String::new()
         } else {

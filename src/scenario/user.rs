@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use super::raw::{RawAngles, RawFormula, RawImported, RawTimeVar};
 use super::rules::Check;
+use super::text::{EXCERPT_CHARS, excerpt};
 use crate::error::InputError;
 use crate::formula::{Formula, Source};
 use crate::import;
@@ -16,6 +17,33 @@ use crate::spec::{
     FormulaSpec, ImportSpec, Interpolation, Let, MAX_USER_NAME, SolverId, SolverSpec, TimeGrid,
     valid_user_name,
 };
+
+/// A compiler message is cut to this many characters (it may list every known name, about 200).
+const MESSAGE_CHARS: usize = 600;
+
+/// Two names of one kind that differ only in case would write files that collide on a
+/// case-insensitive file system (`formula-x.csv`, `formula-X.csv`).
+fn distinct_ignoring_case<'a>(
+    c: &Check,
+    table: &str,
+    names: impl Iterator<Item = &'a String>,
+) -> Result<(), InputError> {
+    let mut seen: Vec<&str> = Vec::new();
+    for n in names {
+        if let Some(other) = seen.iter().find(|o| o.eq_ignore_ascii_case(n)) {
+            return Err(c.invalid(
+                &format!("solvers.{table}"),
+                format!("{n:?}"),
+                format!(
+                    "differs from {other:?} only in case: their files would collide on a \
+                     case-insensitive file system; rename one"
+                ),
+            ));
+        }
+        seen.push(n);
+    }
+    Ok(())
+}
 
 /// A name under `[solvers.formula]` or `[solvers.imported]` that cannot make an id.
 fn name(c: &Check, table: &str, name: &str) -> Result<(), InputError> {
@@ -39,6 +67,7 @@ pub(super) fn formulas(
     raw: &std::collections::BTreeMap<String, RawFormula>,
 ) -> Result<Vec<SolverSpec>, InputError> {
     let mut out = Vec::new();
+    distinct_ignoring_case(c, "formula", raw.keys())?;
     for (n, f) in raw {
         name(c, "formula", n)?;
         let key = format!("solvers.formula.{n}");
@@ -60,7 +89,12 @@ pub(super) fn formulas(
                 }
                 _ => e.message,
             };
-            return Err(c.invalid(&e.key, format!("{expression:?}"), rule));
+            // Quoted as every message quotes a file's text: clipped, control characters escaped.
+            return Err(c.invalid(
+                &e.key,
+                format!("\"{}\"", excerpt(&expression, EXCERPT_CHARS)),
+                excerpt(&rule, MESSAGE_CHARS),
+            ));
         }
         out.push(SolverSpec::Formula(Arc::new(FormulaSpec {
             id: SolverId::formula(n),
@@ -102,6 +136,7 @@ pub(super) fn imports(
     omega: f64,
 ) -> Result<Vec<SolverSpec>, InputError> {
     let mut out = Vec::new();
+    distinct_ignoring_case(c, "imported", raw.keys())?;
     for (n, r) in raw {
         name(c, "imported", n)?;
         let key = format!("solvers.imported.{n}");
@@ -138,6 +173,23 @@ pub(super) fn imports(
             pick(cols.map(|c| &c.theta_dot), "theta_dot"),
             pick(cols.map(|c| &c.phi_dot), "phi_dot"),
         ];
+        let time_name = match time {
+            RawTimeVar::T => "t",
+            RawTimeVar::Tau => "tau",
+        };
+        let quantities = [time_name, "theta", "phi", "theta_dot", "phi_dot"];
+        for i in 1..columns.len() {
+            if let Some(j) = (0..i).find(|&j| columns[j] == columns[i]) {
+                return Err(c.invalid(
+                    &format!("{key}.columns"),
+                    format!("{:?}", columns[i]),
+                    format!(
+                        "is the column of both {} and {}: each quantity needs its own",
+                        quantities[j], quantities[i]
+                    ),
+                ));
+            }
+        }
         let request = import::Request {
             path: &path,
             shown: &r.csv,
@@ -172,6 +224,27 @@ pub(super) fn imports(
                 message: e.message,
             }
         })?;
+        // Finite values can still interpolate to an overflow (a time of 1e155 s cubed).
+        if let Some((k, q)) = got
+            .states
+            .iter()
+            .enumerate()
+            .find_map(|(k, s)| s.iter().position(|v| !v.is_finite()).map(|q| (k, q)))
+        {
+            return Err(InputError::Data {
+                file: c.file.to_string(),
+                key: format!("{key}.csv"),
+                data: r.csv.clone(),
+                at: String::new(),
+                message: format!(
+                    "put on the sample grid, {} at t = {} s is {} (the file's values or spacing \
+                     overflow double precision when interpolated)",
+                    ["theta", "phi", "theta_dot", "phi_dot"][q],
+                    grid.time(k),
+                    got.states[k][q]
+                ),
+            });
+        }
         out.push(SolverSpec::Imported(Arc::new(ImportSpec {
             id: SolverId::imported(n),
             file: r.csv.clone(),

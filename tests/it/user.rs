@@ -467,3 +467,49 @@ fn solvers_selects_a_formula_and_a_sweep_refuses_an_imported_base() {
     );
     assert!(!dir.path().join("sw").exists());
 }
+
+#[test]
+fn the_deepest_tree_allowed_compiles_and_runs_on_a_small_stack_with_its_exact_rate() {
+    // A sum of 64 terms is 64 deep, the most allowed; with its rate derived it overflowed a
+    // 2 MiB rayon worker's stack (23 terms did) before formulas were compiled on a thread of
+    // their own. sin nested 60 deep is the other deep shape.
+    let dir = tempfile::tempdir().unwrap();
+    let sum = vec!["tau"; 64].join("+");
+    let nested = format!("{}tau{}", "sin(".repeat(60), ")".repeat(60));
+    let text = rod(
+        0.05,
+        &format!("[solvers.formula.deep]\ntheta = \"{sum}\"\nphi = \"{nested}\"\n"),
+    );
+    let sc = parse(&text, dir.path());
+    let w = sc.params.omega;
+    let prepared = analysis::prepare(sc.clone(), Some(&[])).unwrap();
+    let spec = sc.find_solver(SolverId::formula("deep")).unwrap();
+    let problem = prepared.problem();
+    let tr = std::thread::scope(|s| {
+        std::thread::Builder::new()
+            .stack_size(2 << 20)
+            .spawn_scoped(s, || solidpend::solvers::run(spec, &problem).unwrap())
+            .unwrap()
+            .join()
+            .unwrap()
+    });
+    for (t, x) in tr.t.iter().zip(&tr.states) {
+        let tau = w * t;
+        // d/dt of sin^60(tau) by the chain rule, one level at a time.
+        let (mut v, mut d) = (tau, w);
+        for _ in 0..60 {
+            (v, d) = (v.sin(), v.cos() * d);
+        }
+        assert!(
+            (x[0] - 64.0 * tau).abs() <= 1e-12 * (64.0 * tau).abs().max(1.0),
+            "t = {t}"
+        );
+        assert!(
+            (x[2] - 64.0 * w).abs() <= 1e-12 * 64.0 * w,
+            "t = {t}: {}",
+            x[2]
+        );
+        assert!((x[1] - v).abs() <= 1e-14, "t = {t}");
+        assert!((x[3] - d).abs() <= 1e-13, "t = {t}: {} vs {d}", x[3]);
+    }
+}
