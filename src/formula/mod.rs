@@ -97,14 +97,15 @@ pub struct NonFinite {
     pub value: f64,
 }
 
+/// The stack of the thread a formula is compiled on, bytes: ample for the deepest tree allowed
+/// (`tests/it/user.rs` compiles a 64-term sum and sin nested 60 deep from a 2 MiB thread;
+/// before, 23 terms overflowed a 2 MiB worker). Reserved, and touched only as deep as a tree
+/// goes.
+const COMPILE_STACK: usize = 256 << 20;
+
 /// The names a formula may use besides its lets: time, the parameters, the groups (as
 /// `solidpend explain` names them) and the two constants, in this order. The slot of each in
 /// the value array is its index here.
-/// The stack of the thread a formula is compiled on, bytes: measured, a 64-deep tree's
-/// derivatives need (`tests/it/user.rs`: a 64-term sum and sin nested 60 deep, compiled from a 2 MiB thread); reserved, not committed,
-/// until used.
-const COMPILE_STACK: usize = 256 << 20;
-
 const VARIABLES: &[&str] = &[
     "t", "tau", "g", "l", "h", "m", "J", "a", "b", "w", "eps", "delta", "sigma", "mu", "gamma",
     "omega_n", "Omega", "nu_slow", "nu_fast", "D1", "D2", "D3", "pi", "e",
