@@ -234,8 +234,7 @@ pub(super) fn resample(
                 };
                 estimate[q] = against_spline.max(halved);
                 // The rates: their own not-a-knot spline. The coarse copy of the rates is made
-                // again after the fine slopes rather than kept across them: their solve is this
-                // import's peak (columns, states, slopes and the solver's scratch).
+                // again after the fine slopes rather than kept across their solve.
                 let mr = not_a_knot_slopes(t, r);
                 let rate = Cubic { x: t, y: r, m: &mr };
                 on_grid(&rate, grid, n, |k, (v, _)| states[k][q + 2] = v);
