@@ -170,42 +170,53 @@ fn quiet_dom(page: &Path, what: &str) -> String {
 }
 
 fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
-    let (dom, log) = run(
-        page,
-        &[
-            "--enable-logging=stderr".into(),
-            "--v=0".into(),
-            "--virtual-time-budget=4000".into(),
-            "--dump-dom".into(),
-        ],
-    );
-    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
-    assert!(
-        console.is_empty(),
-        "{name}: console messages:\n{}",
-        console.join("\n")
-    );
-    for id in sections {
-        assert!(
-            dom.contains(&format!("id=\"{id}\"")),
-            "{name}: no section {id}"
+    // A starved renderer can spend a budget without drawing a frame (CI runs: plate-shape once,
+    // your-model once beside the MuJoCo suite, each at t = 0 after 4 s while every other page
+    // advanced). A broken animation stays at t = 0 however long it is given; a starved one
+    // advances when given longer: up to three budgets, 4, 8 and 16 s of virtual time.
+    let mut clock = String::new();
+    for budget_ms in [4000, 8000, 16000] {
+        let (dom, log) = run(
+            page,
+            &[
+                "--enable-logging=stderr".into(),
+                "--v=0".into(),
+                format!("--virtual-time-budget={budget_ms}"),
+                "--dump-dom".into(),
+            ],
         );
+        let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+        assert!(
+            console.is_empty(),
+            "{name}: console messages:\n{}",
+            console.join("\n")
+        );
+        for id in sections {
+            assert!(
+                dom.contains(&format!("id=\"{id}\"")),
+                "{name}: no section {id}"
+            );
+        }
+        clock = dom
+            .split("id=\"clock\">")
+            .nth(1)
+            .and_then(|r| r.split('<').next())
+            .unwrap_or_else(|| panic!("{name}: no animation clock"))
+            .to_string();
+        let t: f64 = clock
+            .trim_start_matches("t = ")
+            .split(' ')
+            .next()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{name}: clock reads {clock:?}"));
+        eprintln!("{name}: clock {clock:?} after {budget_ms} ms of virtual time");
+        if t > 0.0 {
+            break;
+        }
     }
-    let clock = dom
-        .split("id=\"clock\">")
-        .nth(1)
-        .and_then(|r| r.split('<').next())
-        .unwrap_or_else(|| panic!("{name}: no animation clock"));
-    let t: f64 = clock
-        .trim_start_matches("t = ")
-        .split(' ')
-        .next()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("{name}: clock reads {clock:?}"));
-    eprintln!("{name}: clock {clock:?} after 4 s of virtual time");
     assert!(
-        t > 0.0,
-        "{name}: the animation's clock did not advance ({clock:?})"
+        !clock.starts_with("t = 0.00 s"),
+        "{name}: the animation's clock did not advance in 28 s of virtual time ({clock:?})"
     );
     let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/browser");
     std::fs::create_dir_all(&shots).unwrap();
