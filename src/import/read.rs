@@ -230,6 +230,19 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
             "empty: no header line naming the columns".into(),
         ));
     };
+    // A column name that is not UTF-8 could never be named in the scenario: refused, not
+    // decoded into replacement characters.
+    if let Some(i) = rec.iter().position(|f| std::str::from_utf8(f).is_err()) {
+        return Err(err(
+            Some(header_line),
+            Some(i as u64 + 1),
+            format!(
+                "the header's column {} is not UTF-8 text (`{}`)",
+                i + 1,
+                quote(&rec[i])
+            ),
+        ));
+    }
     let names: Vec<String> = rec
         .iter()
         .enumerate()

@@ -95,7 +95,24 @@ impl Base {
                 rule,
             })?;
         }
-        // A file holds one run at one set of parameters: it cannot follow the points.
+        // A file holds one run at one set of parameters: it cannot follow the points. Blamed on
+        // the sweep's [set] when that is where it came from.
+        if let Some((key, _)) = sweep.set.iter().find(|(k, _)| {
+            *k == "solvers" || *k == "solvers.imported" || k.starts_with("solvers.imported.")
+        }) && table
+            .get("solvers")
+            .and_then(|s| s.get("imported"))
+            .is_some()
+        {
+            return Err(InputError::Invalid {
+                file: file.to_string(),
+                key: format!("set.\"{key}\""),
+                value: "(an imported trajectory)".into(),
+                rule: "a sweep cannot use an imported trajectory: its file holds one run at one \
+                       set of parameters, and the sweep changes them at every point"
+                    .into(),
+            });
+        }
         if let Some(name) = table
             .get("solvers")
             .and_then(|s| s.get("imported"))
