@@ -155,10 +155,10 @@ pub(super) fn resample(
     tol: f64,
 ) -> Resampled {
     let t = knots.t;
-    let mut states = vec![[0.0; 4]; n];
     let mut estimate = [0.0; 4];
     let tc = every_second(t);
     if let Some(rows) = coinciding(t, grid, n, tol) {
+        let mut states = vec![[0.0; 4]; n];
         for (q, y) in knots.angles.iter().enumerate() {
             let m;
             let rates = match knots.rates {
@@ -194,18 +194,16 @@ pub(super) fn resample(
             estimate_method,
         };
     }
-    // Quantity by quantity, each temporary dropped as soon as it has served, so that at most
-    // one fine slope vector, its solver's scratch and the coarse copies (half size) are held
-    // beside the columns and the states: the 10^6-row budget (benches/import_memory.rs).
+    // Two passes, so that the output states and the estimates' coarse copies are never held at
+    // once: first every estimate (the fine and the coarse interpolants of one quantity at a
+    // time, beside the columns), then the states (each quantity's fine interpolant again,
+    // beside the columns and the states). The slopes are solved twice; the 10^6-row budget
+    // (benches/import_memory.rs) is what it buys.
     for (q, y) in knots.angles.iter().enumerate() {
         let m = not_a_knot_slopes(t, y);
         let spline = Cubic { x: t, y, m: &m };
         match knots.rates {
             None => {
-                on_grid(&spline, grid, n, |k, (v, s)| {
-                    states[k][q] = v;
-                    states[k][q + 2] = s;
-                });
                 let yc = every_second(y);
                 let mc = not_a_knot_slopes(&tc, &yc);
                 let coarse = Cubic {
@@ -220,7 +218,6 @@ pub(super) fn resample(
             Some(r) => {
                 let r = r[q];
                 let hermite = Cubic { x: t, y, m: r };
-                on_grid(&hermite, grid, n, |k, (v, _)| states[k][q] = v);
                 let against_spline = max_diff(&hermite, &spline, grid, n, true)[0];
                 drop(m);
                 let halved = {
@@ -233,11 +230,9 @@ pub(super) fn resample(
                     max_diff(&hermite, &coarse, grid, n, true)[0] * VALUE_SCALE
                 };
                 estimate[q] = against_spline.max(halved);
-                // The rates: their own not-a-knot spline. The coarse copy of the rates is made
-                // again after the fine slopes rather than kept across their solve.
+                // The rates: their own not-a-knot spline.
                 let mr = not_a_knot_slopes(t, r);
                 let rate = Cubic { x: t, y: r, m: &mr };
-                on_grid(&rate, grid, n, |k, (v, _)| states[k][q + 2] = v);
                 let rc = every_second(r);
                 let mrc = not_a_knot_slopes(&tc, &rc);
                 let rate_coarse = Cubic {
@@ -246,6 +241,28 @@ pub(super) fn resample(
                     m: &mrc,
                 };
                 estimate[q + 2] = max_diff(&rate, &rate_coarse, grid, n, true)[0] * VALUE_SCALE;
+            }
+        }
+    }
+    drop(tc);
+    let mut states = vec![[0.0; 4]; n];
+    for (q, y) in knots.angles.iter().enumerate() {
+        match knots.rates {
+            None => {
+                let m = not_a_knot_slopes(t, y);
+                let spline = Cubic { x: t, y, m: &m };
+                on_grid(&spline, grid, n, |k, (v, s)| {
+                    states[k][q] = v;
+                    states[k][q + 2] = s;
+                });
+            }
+            Some(r) => {
+                let r = r[q];
+                let hermite = Cubic { x: t, y, m: r };
+                on_grid(&hermite, grid, n, |k, (v, _)| states[k][q] = v);
+                let mr = not_a_knot_slopes(t, r);
+                let rate = Cubic { x: t, y: r, m: &mr };
+                on_grid(&rate, grid, n, |k, (v, _)| states[k][q + 2] = v);
             }
         }
     }
