@@ -236,6 +236,26 @@ pub fn load(
             .map(|[a, b]| [a.as_slice(), b.as_slice()]),
     };
     let r = resample::resample(&knots, &grid_times, n_samples, tol);
+    // Finite values can still interpolate to an overflow (a time of 1e155 s, cubed).
+    const NAMES: [&str; 4] = ["theta", "phi", "theta_dot", "phi_dot"];
+    if let Some((k, q)) = r
+        .states
+        .iter()
+        .enumerate()
+        .find_map(|(k, s)| s.iter().position(|v| !v.is_finite()).map(|q| (k, q)))
+    {
+        return Err(err(
+            None,
+            None,
+            format!(
+                "put on the sample grid, {} at t = {} s is {} (the file's values or spacing \
+                 overflow double precision when interpolated)",
+                NAMES[q],
+                grid_times(k),
+                r.states[k][q]
+            ),
+        ));
+    }
     Ok(Imported {
         sha256: table.sha256,
         bytes: table.bytes,

@@ -224,27 +224,6 @@ pub(super) fn imports(
                 message: e.message,
             }
         })?;
-        // Finite values can still interpolate to an overflow (a time of 1e155 s cubed).
-        if let Some((k, q)) = got
-            .states
-            .iter()
-            .enumerate()
-            .find_map(|(k, s)| s.iter().position(|v| !v.is_finite()).map(|q| (k, q)))
-        {
-            return Err(InputError::Data {
-                file: c.file.to_string(),
-                key: format!("{key}.csv"),
-                data: r.csv.clone(),
-                at: String::new(),
-                message: format!(
-                    "put on the sample grid, {} at t = {} s is {} (the file's values or spacing \
-                     overflow double precision when interpolated)",
-                    ["theta", "phi", "theta_dot", "phi_dot"][q],
-                    grid.time(k),
-                    got.states[k][q]
-                ),
-            });
-        }
         out.push(SolverSpec::Imported(Arc::new(ImportSpec {
             id: SolverId::imported(n),
             file: r.csv.clone(),

@@ -96,37 +96,28 @@ impl Base {
             })?;
         }
         // A file holds one run at one set of parameters: it cannot follow the points. Blamed on
-        // the sweep's [set] when that is where it came from.
-        if let Some((key, _)) = sweep.set.iter().find(|(k, _)| {
-            *k == "solvers" || *k == "solvers.imported" || k.starts_with("solvers.imported.")
-        }) && table
-            .get("solvers")
-            .and_then(|s| s.get("imported"))
-            .is_some()
-        {
-            return Err(InputError::Invalid {
-                file: file.to_string(),
-                key: format!("set.\"{key}\""),
-                value: "(an imported trajectory)".into(),
-                rule: "a sweep cannot use an imported trajectory: its file holds one run at one \
-                       set of parameters, and the sweep changes them at every point"
-                    .into(),
-            });
-        }
+        // the sweep's [set] when that is where it came from, else on the base.
         if let Some(name) = table
             .get("solvers")
             .and_then(|s| s.get("imported"))
             .and_then(toml::Value::as_table)
             .and_then(|t| t.keys().next())
         {
+            let from_set = sweep.set.keys().find(|k| {
+                *k == "solvers" || *k == "solvers.imported" || k.starts_with("solvers.imported.")
+            });
+            let (in_file, key) = match from_set {
+                Some(k) => (file, format!("set.\"{k}\"")),
+                None => (label, format!("solvers.imported.{name}")),
+            };
             return Err(InputError::Invalid {
-                file: label.to_string(),
-                key: format!("solvers.imported.{name}"),
+                file: in_file.to_string(),
+                key,
                 value: "(an imported trajectory)".into(),
                 rule: format!(
                     "a sweep cannot use an imported trajectory: its file holds one run at one set \
-                     of parameters, and the sweep {file} changes them at every point; sweep a \
-                     copy of the base without [solvers.imported.{name}]"
+                     of parameters, and the sweep {file} changes them at every point; sweep \
+                     without [solvers.imported.{name}]"
                 ),
             });
         }

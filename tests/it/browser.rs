@@ -174,7 +174,7 @@ fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
     // your-model once beside the MuJoCo suite, each at t = 0 after 4 s while every other page
     // advanced). A broken animation stays at t = 0 however long it is given; a starved one
     // advances when given longer: up to three budgets, 4, 8 and 16 s of virtual time.
-    let mut clock = String::new();
+    let (mut clock, mut t) = (String::new(), 0.0);
     for budget_ms in [4000, 8000, 16000] {
         let (dom, log) = run(
             page,
@@ -203,7 +203,7 @@ fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
             .and_then(|r| r.split('<').next())
             .unwrap_or_else(|| panic!("{name}: no animation clock"))
             .to_string();
-        let t: f64 = clock
+        t = clock
             .trim_start_matches("t = ")
             .split(' ')
             .next()
@@ -215,7 +215,7 @@ fn check_in_browser(page: &Path, name: &str, sections: &[&str]) {
         }
     }
     assert!(
-        !clock.starts_with("t = 0.00 s"),
+        t > 0.0,
         "{name}: the animation's clock did not advance in 28 s of virtual time ({clock:?})"
     );
     let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/browser");
