@@ -18,6 +18,7 @@
 pub mod analysis;
 pub mod claims;
 pub mod convergence;
+pub mod diff;
 pub mod error;
 pub mod formula;
 pub mod import;

@@ -9,6 +9,7 @@ pub mod claims;
 pub mod console;
 pub mod convergence;
 pub mod csv;
+pub mod diff;
 pub mod index;
 pub mod junit;
 pub mod report;

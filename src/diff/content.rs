@@ -1,0 +1,212 @@
+//! Where two documents' inputs differ: a scenario's echo in summary.json compared key by key
+//! (lists of solvers and checks paired by their id, not their place), a sweep's file and base
+//! scenario (their text in sweep.json) line by line, a claims ledger's claims (text, measure,
+//! test) and scenarios. A diff of two different inputs is stated as such before its values.
+
+use serde::Serialize;
+use serde_json::Value;
+use similar::{ChangeTag, TextDiff};
+
+use super::load::{Doc, DocKind};
+
+/// One difference in the inputs: `key` (`solvers[rapier-rope].substeps`, `sweep file`) and
+/// each side's value as text (`(none)` where a side has no such key).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ContentChange {
+    pub key: String,
+    pub old: String,
+    pub new: String,
+}
+
+const NONE: &str = "(none)";
+
+pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
+    let mut out = Vec::new();
+    match old.kind {
+        DocKind::Scenario => tree(
+            "",
+            old.data.get("scenario").unwrap_or(&Value::Null),
+            new.data.get("scenario").unwrap_or(&Value::Null),
+            &mut out,
+        ),
+        DocKind::Sweep => {
+            let text = |d: &Doc, k: &str| {
+                d.sweep_json
+                    .as_ref()
+                    .and_then(|s| s.get(k))
+                    .and_then(Value::as_str)
+                    .unwrap_or("")
+                    .to_string()
+            };
+            for (key, shown) in [("sweep_text", "sweep file"), ("base_text", "base scenario")] {
+                lines(shown, &text(old, key), &text(new, key), &mut out);
+            }
+        }
+        DocKind::Claims => {
+            for key in ["scenarios", "worlds"] {
+                tree(
+                    key,
+                    old.data.get(key).unwrap_or(&Value::Null),
+                    new.data.get(key).unwrap_or(&Value::Null),
+                    &mut out,
+                );
+            }
+            let claims = |d: &Doc| -> Value {
+                let list = d.data.get("claims").and_then(Value::as_array);
+                Value::Array(
+                    list.into_iter()
+                        .flatten()
+                        .map(|c| {
+                            let mut kept = serde_json::Map::new();
+                            for k in ["id", "text", "measure", "test"] {
+                                if let Some(v) = c.get(k) {
+                                    kept.insert(k.into(), v.clone());
+                                }
+                            }
+                            Value::Object(kept)
+                        })
+                        .collect(),
+                )
+            };
+            tree("claims", &claims(old), &claims(new), &mut out);
+        }
+    }
+    out
+}
+
+fn shown(v: Option<&Value>) -> String {
+    match v {
+        None | Some(Value::Null) => NONE.into(),
+        Some(Value::String(s)) => s.clone(),
+        Some(v) => v.to_string(),
+    }
+}
+
+fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+/// The name a list element is paired by: its `id`, else its `kind`, else its `solver` with
+/// `quantity` and `metric` (a check), else its place.
+fn element_key(v: &Value, i: usize) -> String {
+    let s = |k: &str| v.get(k).and_then(Value::as_str);
+    if let Some(id) = s("id") {
+        return id.to_string();
+    }
+    if let (Some(a), Some(q), Some(m)) = (s("solver"), s("quantity"), s("metric")) {
+        return format!("{a} {q} {m}");
+    }
+    if let Some(k) = s("kind") {
+        return k.to_string();
+    }
+    if let Some(n) = s("name") {
+        return n.to_string();
+    }
+    i.to_string()
+}
+
+fn tree(prefix: &str, old: &Value, new: &Value, out: &mut Vec<ContentChange>) {
+    if old == new {
+        return;
+    }
+    match (old, new) {
+        (Value::Object(a), Value::Object(b)) => {
+            for (k, va) in a {
+                match b.get(k) {
+                    Some(vb) => tree(&join(prefix, k), va, vb, out),
+                    None => out.push(ContentChange {
+                        key: join(prefix, k),
+                        old: shown(Some(va)),
+                        new: NONE.into(),
+                    }),
+                }
+            }
+            for (k, vb) in b {
+                if !a.contains_key(k) {
+                    out.push(ContentChange {
+                        key: join(prefix, k),
+                        old: NONE.into(),
+                        new: shown(Some(vb)),
+                    });
+                }
+            }
+        }
+        (Value::Array(a), Value::Array(b)) if a.iter().chain(b).all(Value::is_object) => {
+            let keyed = |l: &[Value]| -> Vec<(String, Value)> {
+                l.iter()
+                    .enumerate()
+                    .map(|(i, v)| (element_key(v, i), v.clone()))
+                    .collect()
+            };
+            let (ka, kb) = (keyed(a), keyed(b));
+            let at = |k: &str| format!("{prefix}[{k}]");
+            for (k, va) in &ka {
+                match kb.iter().find(|(x, _)| x == k) {
+                    Some((_, vb)) => tree(&at(k), va, vb, out),
+                    None => out.push(ContentChange {
+                        key: at(k),
+                        old: shown(Some(va)),
+                        new: NONE.into(),
+                    }),
+                }
+            }
+            for (k, vb) in &kb {
+                if !ka.iter().any(|(x, _)| x == k) {
+                    out.push(ContentChange {
+                        key: at(k),
+                        old: NONE.into(),
+                        new: shown(Some(vb)),
+                    });
+                }
+            }
+        }
+        _ => out.push(ContentChange {
+            key: if prefix.is_empty() {
+                "(the whole)".into()
+            } else {
+                prefix.to_string()
+            },
+            old: shown(Some(old)),
+            new: shown(Some(new)),
+        }),
+    }
+}
+
+/// The changed lines of two texts, one change per run of removed and added lines.
+fn lines(what: &str, old: &str, new: &str, out: &mut Vec<ContentChange>) {
+    if old == new {
+        return;
+    }
+    let diff = TextDiff::from_lines(old, new);
+    for group in diff.grouped_ops(0) {
+        let (mut removed, mut added) = (Vec::new(), Vec::new());
+        let mut first = None;
+        for op in group {
+            for change in diff.iter_changes(&op) {
+                first = first.or(change.old_index().or(change.new_index()));
+                let line = change.value().trim_end_matches('\n').to_string();
+                match change.tag() {
+                    ChangeTag::Delete => removed.push(line),
+                    ChangeTag::Insert => added.push(line),
+                    ChangeTag::Equal => {}
+                }
+            }
+        }
+        let or_none = |v: Vec<String>| {
+            if v.is_empty() {
+                NONE.to_string()
+            } else {
+                v.join("\n")
+            }
+        };
+        out.push(ContentChange {
+            key: format!("{what}, line {}", first.map_or(0, |i| i + 1)),
+            old: or_none(removed),
+            new: or_none(added),
+        });
+    }
+}
