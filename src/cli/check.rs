@@ -41,11 +41,16 @@ pub(super) fn check_command(
     format: Format,
     junit: Option<&Path>,
     jobs: Option<usize>,
+    baseline: Option<(&Path, f64, bool)>,
 ) -> Result<(), CliError> {
     let pool = super::pool(jobs)?;
     if let Some(path) = junit {
         check_junit(path, paths)?;
     }
+    // The baseline is read, and refused if it is not one, before any work.
+    let base = baseline
+        .map(|(dir, _, _)| super::diff::load_baseline(dir))
+        .transpose()?;
     let prepared = load_all(paths)?
         .into_iter()
         .map(|s| analysis::prepare(s, None))
@@ -55,7 +60,7 @@ pub(super) fn check_command(
     let mut analyses: Vec<Analysis> = Vec::new();
     for p in prepared {
         let name = p.scenario.name.clone();
-        if p.scenario.checks.is_empty() {
+        if p.scenario.checks.is_empty() && base.is_none() {
             progress.suspend(|| eprintln!("warning: {name}: no [check] table; nothing to check"));
             continue;
         }
@@ -75,10 +80,36 @@ pub(super) fn check_command(
         .flat_map(|(name, results)| results.iter().map(move |r| (*name, r)))
         .collect();
     let failed = rows.iter().filter(|(_, r)| !r.passed()).count();
+    let compared = match (&base, baseline) {
+        (Some(side), Some((_, tolerance, strict))) => {
+            let runs = analyses
+                .iter()
+                .map(|a| (a.scenario.source.clone(), render::summary::value(a)))
+                .collect();
+            let options = super::diff::Options {
+                tolerance,
+                format: super::diff::DiffFormat::Text,
+                junit: None,
+                out: None,
+                strict,
+            };
+            Some((
+                super::diff::against_baseline(side, runs, &options)?,
+                options,
+            ))
+        }
+        _ => None,
+    };
     match format {
         Format::Text => {
-            print!("{}", tables::checks(&rows, true).text(""));
-            println!("{} passed, {failed} failed", rows.len() - failed);
+            if !(compared.is_some() && rows.is_empty()) {
+                print!("{}", tables::checks(&rows, true).text(""));
+                println!("{} passed, {failed} failed", rows.len() - failed);
+            }
+            if let Some((d, _)) = &compared {
+                println!();
+                print!("{}", render::diff::text(d));
+            }
         }
         Format::Json => {
             let json: Vec<_> = rows
@@ -89,14 +120,28 @@ pub(super) fn check_command(
                     v
                 })
                 .collect();
+            // With --baseline, one document: the checks and the diff.
+            let json = match &compared {
+                Some((d, _)) => serde_json::json!({
+                    "checks": json,
+                    "baseline": render::diff::json(d),
+                }),
+                None => serde_json::json!(json),
+            };
             println!(
                 "{}",
                 serde_json::to_string_pretty(&json).expect("serializable")
             );
         }
     }
+    let baseline_verdict = compared
+        .as_ref()
+        .map(|(d, o)| super::diff::verdict(d, o.strict));
     if failed > 0 {
         return Err(CliError::ChecksFailed);
+    }
+    if let Some(v) = baseline_verdict {
+        v?;
     }
     let solvers_failed: usize = analyses.iter().map(|a| a.failed.len()).sum();
     if solvers_failed > 0 {

@@ -1,10 +1,11 @@
 //! Command-line interface: flag parsing (clap) and dispatch to the `run`, `check`,
-//! `convergence`, `sweep`, `sweep-merge`, `claims` and `explain` commands, each in its own
+//! `convergence`, `sweep`, `sweep-merge`, `claims`, `diff` and `explain` commands, each in its own
 //! file, with their text and JSON printing and the progress bar. Inputs are all validated before any solver runs, and outputs
 //! are written only once everything they depend on is known good.
 
 mod check;
 mod claims;
+mod diff;
 mod explain;
 mod progress;
 mod run;
@@ -66,6 +67,41 @@ enum Command {
         /// Worker threads for the solvers; default: the machine's cores, at most 4 per core.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
+        /// Also diff the runs against the reports of the same scenarios in DIR (a folder of
+        /// reports, such as the committed `reports/`): exit 1 when a value regressed, as
+        /// `solidpend diff DIR <these runs>` would. Scenarios without [check] run too.
+        #[arg(long, value_name = "DIR")]
+        baseline: Option<PathBuf>,
+        /// With --baseline: a relative change up to REL is unchanged.
+        #[arg(long, value_name = "REL", default_value_t = solidpend::diff::DEFAULT_TOLERANCE, requires = "baseline")]
+        tolerance: f64,
+        /// With --baseline: exit 1 on any change, not only a regression.
+        #[arg(long, requires = "baseline")]
+        strict: bool,
+    },
+    /// Compare two runs: OLD and NEW are each a report folder, a folder of them (sweeps and
+    /// claims ledgers too) or a summary.json. Exit 0 when nothing regressed, 1 when a value
+    /// regressed (or, with --strict, anything changed), 2 on bad input (docs/ci.md).
+    Diff {
+        old: PathBuf,
+        new: PathBuf,
+        /// A relative change up to REL is unchanged (as is a value below the reference's
+        /// measured resolution on both sides).
+        #[arg(long, value_name = "REL", default_value_t = solidpend::diff::DEFAULT_TOLERANCE)]
+        tolerance: f64,
+        #[arg(long, value_enum, default_value_t = diff::DiffFormat::Text)]
+        format: diff::DiffFormat,
+        /// Also write JUnit XML to this file: a failing test case per regressed value.
+        #[arg(long, value_name = "FILE")]
+        junit: Option<PathBuf>,
+        /// Also write DIR/diff/ (diff.txt, diff.md, diff.json, diff.html with the changed
+        /// figures side by side).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Exit 1 on any change (a value, an input, a document on one side only), not only a
+        /// regression.
+        #[arg(long)]
+        strict: bool,
     },
     /// Rerun a fixed-step solver at dt, dt/2, ... and report the error and observed order per
     /// level, with convergence and work-precision plots written to DIR/<name>-convergence/.
@@ -157,6 +193,12 @@ pub enum CliError {
     Output(#[from] OutputError),
     #[error("some checks failed")]
     ChecksFailed,
+    /// `diff` (or `check --baseline`) found regressed values.
+    #[error("{0} value(s) regressed")]
+    Regressed(usize),
+    /// `diff --strict` found a change.
+    #[error("something changed (--strict)")]
+    Changed,
     /// The ledger was written, but claims fail in the world `--fail-on` names.
     #[error("{0} claim(s) fail in the --fail-on world; the ledger was written")]
     ClaimsFailed(usize),
@@ -172,6 +214,8 @@ impl CliError {
             CliError::Solve(_)
             | CliError::Output(_)
             | CliError::ChecksFailed
+            | CliError::Regressed(_)
+            | CliError::Changed
             | CliError::ClaimsFailed(_)
             | CliError::SolversFailed(_) => 1,
         }
@@ -207,7 +251,35 @@ pub fn main() -> Result<(), CliError> {
             format,
             junit,
             jobs,
-        } => check::check_command(&scenarios, format, junit.as_deref(), jobs),
+            baseline,
+            tolerance,
+            strict,
+        } => check::check_command(
+            &scenarios,
+            format,
+            junit.as_deref(),
+            jobs,
+            baseline.as_deref().map(|b| (b, tolerance, strict)),
+        ),
+        Command::Diff {
+            old,
+            new,
+            tolerance,
+            format,
+            junit,
+            out,
+            strict,
+        } => diff::diff_command(
+            &old,
+            &new,
+            &diff::Options {
+                tolerance,
+                format,
+                junit: junit.as_deref(),
+                out: out.as_deref(),
+                strict,
+            },
+        ),
         Command::Convergence {
             scenario,
             solver,

@@ -23,12 +23,7 @@ const NONE: &str = "(none)";
 pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
     let mut out = Vec::new();
     match old.kind {
-        DocKind::Scenario => tree(
-            "",
-            old.data.get("scenario").unwrap_or(&Value::Null),
-            new.data.get("scenario").unwrap_or(&Value::Null),
-            &mut out,
-        ),
+        DocKind::Scenario => tree("", &named(&old.data), &named(&new.data), &mut out),
         DocKind::Sweep => {
             let text = |d: &Doc, k: &str| {
                 d.sweep_json
@@ -74,6 +69,29 @@ pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
     out
 }
 
+/// The scenario's echo with each solver setting named by the id it ran as (an engine's
+/// setting carries no id of its own): the solver whose config in summary.json it is.
+fn named(summary: &Value) -> Value {
+    let mut scenario = summary.get("scenario").cloned().unwrap_or(Value::Null);
+    let runs: Vec<(&Value, &str)> = summary
+        .get("solvers")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(|r| Some((r.get("config")?, r.get("id")?.as_str()?)))
+        .collect();
+    if let Some(list) = scenario.get_mut("solvers").and_then(Value::as_array_mut) {
+        for setting in list.iter_mut().filter(|v| v.get("id").is_none()) {
+            if let Some((_, id)) = runs.iter().find(|(c, _)| *c == setting)
+                && let Some(o) = setting.as_object_mut()
+            {
+                o.insert("id".into(), Value::String(id.to_string()));
+            }
+        }
+    }
+    scenario
+}
+
 fn shown(v: Option<&Value>) -> String {
     match v {
         None | Some(Value::Null) => NONE.into(),
@@ -90,8 +108,9 @@ fn join(prefix: &str, key: &str) -> String {
     }
 }
 
-/// The name a list element is paired by: its `id`, else its `kind`, else its `solver` with
-/// `quantity` and `metric` (a check), else its place.
+/// The name a list element is paired by: its `id`; a check's solver, quantity and metric; a
+/// solver setting's kind with what distinguishes it (engine, string, precision, variant);
+/// its `name`; else its place.
 fn element_key(v: &Value, i: usize) -> String {
     let s = |k: &str| v.get(k).and_then(Value::as_str);
     if let Some(id) = s("id") {
@@ -101,7 +120,14 @@ fn element_key(v: &Value, i: usize) -> String {
         return format!("{a} {q} {m}");
     }
     if let Some(k) = s("kind") {
-        return k.to_string();
+        let parts: Vec<&str> = std::iter::once(k)
+            .chain(
+                ["engine", "string", "precision", "variant"]
+                    .iter()
+                    .filter_map(|f| s(f)),
+            )
+            .collect();
+        return parts.join(" ");
     }
     if let Some(n) = s("name") {
         return n.to_string();

@@ -146,14 +146,19 @@ fn scenario(s: &Value) -> Vec<Item> {
     } else {
         ROUND_OFF
     };
-    let res = |q: &str, metric: &str| {
-        Some(if metric == "relative" { r } else { r * amp(q) })
-    };
+    let res = |q: &str, metric: &str| Some(if metric == "relative" { r } else { r * amp(q) });
     for v in solvers {
         let Some(id) = v.get("id").and_then(Value::as_str) else {
             continue;
         };
-        out.push(id, "run", "", Val::Word("ran".into()), Better::Ranked(RUNS), None);
+        out.push(
+            id,
+            "run",
+            "",
+            Val::Word("ran".into()),
+            Better::Ranked(RUNS),
+            None,
+        );
         if let Some(err) = v.get("error_vs_reference").filter(|e| !e.is_null()) {
             out.push(
                 id,
@@ -317,7 +322,10 @@ fn scenario(s: &Value) -> Vec<Item> {
             None,
         );
     }
-    if let Some(orbit) = s.pointer("/initial/periodic_orbit").filter(|o| !o.is_null()) {
+    if let Some(orbit) = s
+        .pointer("/initial/periodic_orbit")
+        .filter(|o| !o.is_null())
+    {
         out.push(
             "periodic orbit",
             "stability",
@@ -366,7 +374,14 @@ fn convergence(
         Some(Value::Object(o)) => num(o.get("finding")),
         other => num(other),
     };
-    out.push(id, "convergence finding", "", finding, Better::Neither, None);
+    out.push(
+        id,
+        "convergence finding",
+        "",
+        finding,
+        Better::Neither,
+        None,
+    );
     out.push(
         id,
         "self-convergence order",
@@ -452,9 +467,7 @@ fn sweep(doc: &Doc) -> Vec<Item> {
             let resolution = if column.ends_with("_rel") {
                 Some(ROUND_OFF)
             } else {
-                let q = column
-                    .trim_end_matches("_max_abs")
-                    .trim_end_matches("_rms");
+                let q = column.trim_end_matches("_max_abs").trim_end_matches("_rms");
                 match (get(&format!("{q}_max_abs")), get(&format!("{q}_rel"))) {
                     (Some(a), Some(rel)) if rel > 0.0 => Some(ROUND_OFF * a / rel),
                     _ => None,
@@ -519,7 +532,9 @@ fn claims(c: &Value) -> Vec<Item> {
                 .flatten()
                 .enumerate()
             {
-                let at = scenarios.get(i).map_or_else(|| format!("#{}", i + 1), Clone::clone);
+                let at = scenarios
+                    .get(i)
+                    .map_or_else(|| format!("#{}", i + 1), Clone::clone);
                 out.push(
                     id,
                     format!("value in {world} at {at}"),
@@ -586,7 +601,7 @@ pub fn join(old: &[Item], new: &[Item], tolerance: f64) -> Vec<Entry> {
     let mut out = Vec::new();
     for n in new {
         let k = key(n);
-        if news[&k] as *const Item != n as *const Item || !seen.insert(k.clone()) {
+        if !std::ptr::eq(news[&k], n) || !seen.insert(k.clone()) {
             continue;
         }
         let entry = match olds.get(&k) {
@@ -600,7 +615,7 @@ pub fn join(old: &[Item], new: &[Item], tolerance: f64) -> Vec<Entry> {
     }
     for o in old {
         let k = key(o);
-        if olds[&k] as *const Item != o as *const Item || news.contains_key(&k) {
+        if !std::ptr::eq(olds[&k], o) || news.contains_key(&k) {
             continue;
         }
         out.push(entry(Some(o), None, Class::Gone));

@@ -141,9 +141,8 @@ pub fn load(path: &Path, which: &str) -> Result<Side, InputError> {
     let shown = path.display().to_string();
     if meta.is_file() {
         let doc = match path.file_name().and_then(|f| f.to_str()) {
-            Some("summary.json") => read_folder(parent(path), Some(path))?.ok_or_else(|| {
-                refuse(path, format!("{which}: not a solidpend summary.json"))
-            })?,
+            Some("summary.json") => read_folder(parent(path), Some(path))?
+                .ok_or_else(|| refuse(path, format!("{which}: not a solidpend summary.json")))?,
             Some("claims.json") => read_folder(parent(path), None)?
                 .ok_or_else(|| refuse(path, format!("{which}: not a claims ledger")))?,
             _ => {
@@ -363,11 +362,16 @@ fn read_sweep(dir: &Path, sweep_json: Value) -> Result<Doc, InputError> {
     let name = data
         .pointer("/sweep/name")
         .and_then(Value::as_str)
-        .ok_or_else(|| refuse(&summary_path, "is not a sweep's summary.json: no sweep.name"))?
+        .ok_or_else(|| {
+            refuse(
+                &summary_path,
+                "is not a sweep's summary.json: no sweep.name",
+            )
+        })?
         .to_string();
     let points = dir.join("points.csv");
-    let bytes = read_regular(&points)?
-        .ok_or_else(|| refuse(dir, "holds sweep.json but no points.csv"))?;
+    let bytes =
+        read_regular(&points)?.ok_or_else(|| refuse(dir, "holds sweep.json but no points.csv"))?;
     let axes: Vec<String> = data
         .pointer("/sweep/axes")
         .and_then(Value::as_array)
@@ -430,7 +434,9 @@ fn sweep_rows(path: &Path, bytes: &[u8], axes: &[String]) -> Result<Vec<SweepRow
     let keys: Vec<usize> = (0..header.len())
         .filter(|&i| !outcome.contains(&header[i].as_str()) && !is_metric(&header[i]))
         .collect();
-    let metrics: Vec<usize> = (0..header.len()).filter(|&i| is_metric(&header[i])).collect();
+    let metrics: Vec<usize> = (0..header.len())
+        .filter(|&i| is_metric(&header[i]))
+        .collect();
     let shown: Vec<usize> = axes.iter().filter_map(|a| col(a)).collect();
     let mut rows = Vec::new();
     for (line, record) in reader.records().enumerate() {
@@ -466,7 +472,11 @@ fn sweep_rows(path: &Path, bytes: &[u8], axes: &[String]) -> Result<Vec<SweepRow
                     None
                 } else {
                     Some(cell.parse::<f64>().map_err(|_| {
-                        bad(format!("line {}: {} = {cell:?} is not a number", line + 2, header[i]))
+                        bad(format!(
+                            "line {}: {} = {cell:?} is not a number",
+                            line + 2,
+                            header[i]
+                        ))
                     })?)
                 };
                 Ok((header[i].clone(), v))
@@ -496,13 +506,13 @@ fn short(cell: &str) -> String {
     }
 }
 
+/// A document on either side, or both.
+pub(super) type Pair<'a> = (Option<&'a Doc>, Option<&'a Doc>);
+
 /// The documents of two sides, paired: by kind and name for folders of them, directly for
 /// two single documents of one kind. A single document against a folder of them, or two
 /// single documents of different kinds, is refused.
-pub(super) fn pair<'a>(
-    old: &'a Side,
-    new: &'a Side,
-) -> Result<Vec<(Option<&'a Doc>, Option<&'a Doc>)>, InputError> {
+pub(super) fn pair<'a>(old: &'a Side, new: &'a Side) -> Result<Vec<Pair<'a>>, InputError> {
     let kinds = |s: &Side| {
         if s.single {
             s.docs[0].kind.described().to_string()
@@ -533,7 +543,7 @@ pub(super) fn pair<'a>(
     let key = |d: &'a Doc| (d.kind, d.name.as_str());
     let olds: BTreeMap<_, &Doc> = old.docs.iter().map(|d| (key(d), d)).collect();
     let news: BTreeMap<_, &Doc> = new.docs.iter().map(|d| (key(d), d)).collect();
-    let mut out: Vec<(Option<&Doc>, Option<&Doc>)> = new
+    let mut out: Vec<Pair> = new
         .docs
         .iter()
         .map(|d| (olds.get(&key(d)).copied(), Some(d)))

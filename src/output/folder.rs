@@ -33,14 +33,17 @@ pub enum Kind {
     Convergence,
     /// `claims`'s `DIR/claims-<name>/`.
     Claims,
+    /// `diff`'s `DIR/diff/`.
+    Diff,
 }
 
 impl Kind {
-    const ALL: [Kind; 4] = [
+    const ALL: [Kind; 5] = [
         Kind::RunReport,
         Kind::Sweep,
         Kind::Convergence,
         Kind::Claims,
+        Kind::Diff,
     ];
 
     /// The word in the marker file.
@@ -50,6 +53,7 @@ impl Kind {
             Kind::Sweep => "sweep",
             Kind::Convergence => "convergence",
             Kind::Claims => "claims",
+            Kind::Diff => "diff",
         }
     }
 
@@ -65,6 +69,7 @@ impl Kind {
             Kind::Sweep => "a sweep folder (`solidpend sweep`)",
             Kind::Convergence => "a convergence study's plots (`solidpend convergence`)",
             Kind::Claims => "a claims ledger (`solidpend claims`)",
+            Kind::Diff => "a diff (`solidpend diff`)",
         }
     }
 
@@ -75,6 +80,7 @@ impl Kind {
             Kind::Sweep => "sweep",
             Kind::Convergence => "convergence",
             Kind::Claims => "claims",
+            Kind::Diff => "diff",
         }
     }
 }

@@ -8,14 +8,15 @@
 use serde::Serialize;
 
 use super::Invocation;
+use super::report::verdict::worst_relative;
 use crate::analysis::{
-    Analysis, CheckResult, Convergence, DiagnosticSummary, Engines, ErrorMetrics, SolverFailure,
-    Warning,
+    Analysis, CheckResult, Class, Convergence, DiagnosticSummary, Engines, ErrorMetrics,
+    SolverFailure, Warning,
 };
 use crate::model::{Groups, State};
 use crate::periodic::PeriodicOrbit;
 use crate::scenario::Scenario;
-use crate::spec::{SolverId, SolverSpec};
+use crate::spec::{Quantity, SolverId, SolverSpec};
 
 #[derive(Serialize)]
 struct Summary<'a> {
@@ -59,6 +60,16 @@ struct Amplitudes {
 }
 
 #[derive(Serialize)]
+struct VerdictOut {
+    /// `agrees`, `approximates` or `disagrees`.
+    class: Class,
+    /// The quantity whose error relative to its amplitude is the largest.
+    worst: Quantity,
+    /// That relative error.
+    relative: f64,
+}
+
+#[derive(Serialize)]
 struct SolverOut<'a> {
     id: SolverId,
     config: &'a SolverSpec,
@@ -68,6 +79,9 @@ struct SolverOut<'a> {
     diagnostics: &'a DiagnosticSummary,
     /// Null for the reference itself.
     error_vs_reference: Option<&'a ErrorMetrics>,
+    /// The report's verdict on it: its class by the quantity that decided; null for the
+    /// reference.
+    verdict: Option<VerdictOut>,
     /// The convergence study, when the scenario asks for one and the solver has a fixed step.
     convergence: Option<&'a Convergence>,
 }
@@ -94,6 +108,14 @@ fn summary(a: &Analysis) -> Summary<'_> {
             rhs_evals: r.cost.rhs_evals,
             diagnostics: &r.diagnostics,
             error_vs_reference: a.find(r.id()).map(|c| &c.error),
+            verdict: a.find(r.id()).map(|c| {
+                let (relative, worst) = worst_relative(c);
+                VerdictOut {
+                    class: Class::of(relative),
+                    worst,
+                    relative,
+                }
+            }),
             convergence: a.find(r.id()).and_then(|c| c.convergence.as_ref()),
         })
         .collect();

@@ -49,8 +49,10 @@ const LAYERS: &[(&str, &[&str])] = &[
             "convergence",
             "sweep",
             "claims",
+            "diff",
         ],
     ),
+    ("diff", &["error", "output", "analysis"]),
     ("output", &["error"]),
 ];
 

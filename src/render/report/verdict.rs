@@ -25,7 +25,7 @@ pub fn word(rel: f64) -> &'static str {
 
 /// The largest error relative to its amplitude over all four quantities, and which it was:
 /// rates are judged as well as angles.
-fn worst_relative(c: &Compared) -> (f64, Quantity) {
+pub fn worst_relative(c: &Compared) -> (f64, Quantity) {
     Quantity::ALL
         .iter()
         .map(|&q| (c.error.get(q).relative, q))
