@@ -405,6 +405,17 @@ fn convergence(
             Better::Lower,
             Some(angle_resolution),
         );
+        // The observed order from the level before (none at the first).
+        if l.get("order").is_some_and(|o| !o.is_null()) {
+            out.push(
+                id,
+                format!("observed order at dt = {} s", super::sig(dt)),
+                "",
+                num(l.get("order")),
+                Better::Neither,
+                None,
+            );
+        }
     }
     if let Some(x) = c.get("extrapolated").filter(|x| !x.is_null()) {
         out.push(
@@ -638,5 +649,108 @@ fn entry(old: Option<&Item>, new: Option<&Item>, class: Class) -> Entry {
         class,
         relative,
         word: matches!(any.val, Val::Word(_)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn item(val: Val, better: Better, resolution: Option<f64>) -> Item {
+        Item {
+            subject: "s".into(),
+            what: "w".into(),
+            unit: "rad",
+            val,
+            better,
+            resolution,
+        }
+    }
+
+    fn n(v: f64) -> Item {
+        item(Val::Num(v), Better::Lower, Some(1e-14))
+    }
+
+    #[test]
+    fn a_relative_change_at_the_tolerance_is_unchanged_and_just_above_it_is_not() {
+        // 1 -> 1 + 1e-6 is a relative change of 1e-6 of the larger value: within 1e-6.
+        assert_eq!(class(&n(1.0), &n(1.0 + 0.999e-6), 1e-6), Class::Unchanged);
+        assert_eq!(class(&n(1.0), &n(1.0 + 1.001e-6), 1e-6), Class::Regressed);
+        assert_eq!(class(&n(1.0), &n(1.0 - 1.001e-6), 1e-6), Class::Improved);
+    }
+
+    #[test]
+    fn values_both_below_their_resolution_are_unchanged_however_far_apart() {
+        // A factor 100 between two round-off-level errors is noise, not a regression.
+        assert_eq!(class(&n(1e-17), &n(1e-15), 1e-6), Class::Unchanged);
+        // One side above its resolution: compared.
+        assert_eq!(class(&n(1e-17), &n(1e-13), 1e-6), Class::Regressed);
+        // No resolution stated: compared.
+        let (a, b) = (
+            item(Val::Num(1e-17), Better::Lower, None),
+            item(Val::Num(1e-15), Better::Lower, None),
+        );
+        assert_eq!(class(&a, &b, 1e-6), Class::Regressed);
+    }
+
+    #[test]
+    fn a_value_with_no_better_direction_only_changes() {
+        let a = item(Val::Num(18.18), Better::Neither, None);
+        let b = item(Val::Num(17.80), Better::Neither, None);
+        assert_eq!(class(&a, &b, 1e-6), Class::Changed);
+        assert_eq!(class(&b, &a, 1e-6), Class::Changed);
+    }
+
+    #[test]
+    fn ranked_words_improve_or_regress_and_others_change_whatever_the_tolerance() {
+        let w = |s: &str, r| item(Val::Word(s.into()), r, None);
+        let v = Better::Ranked(VERDICTS);
+        // A word is never within a tolerance: even an infinite one reports it.
+        assert_eq!(
+            class(&w("agrees", v), &w("approximates", v), f64::MAX),
+            Class::Regressed
+        );
+        assert_eq!(
+            class(&w("disagrees", v), &w("agrees", v), 0.0),
+            Class::Improved
+        );
+        let c = Better::Ranked(CHECKS);
+        assert_eq!(class(&w("pass", c), &w("fail", c), 1.0), Class::Regressed);
+        // Two failing outcomes of one rank: changed, not improved.
+        assert_eq!(
+            class(&w("fail", c), &w("cannot-fail", c), 1.0),
+            Class::Changed
+        );
+        let s = Better::Ranked(STATUSES);
+        assert_eq!(class(&w("ok", s), &w("refused", s), 1.0), Class::Changed);
+        assert_eq!(class(&w("ok", s), &w("failed", s), 1.0), Class::Regressed);
+        let claim = Better::Neither;
+        assert_eq!(
+            class(&w("holds", claim), &w("fails", claim), 1.0),
+            Class::Changed
+        );
+    }
+
+    #[test]
+    fn join_keeps_new_order_then_what_only_old_has() {
+        let mk = |s: &str, v: f64| Item {
+            subject: s.into(),
+            ..n(v)
+        };
+        let old = [mk("a", 1.0), mk("b", 1.0), mk("gone", 1.0)];
+        let new = [mk("new", 1.0), mk("b", 2.0), mk("a", 1.0)];
+        let e = join(&old, &new, 1e-6);
+        let got: Vec<(&str, Class)> = e.iter().map(|e| (e.subject.as_str(), e.class)).collect();
+        assert_eq!(
+            got,
+            [
+                ("new", Class::New),
+                ("b", Class::Regressed),
+                ("a", Class::Unchanged),
+                ("gone", Class::Gone),
+            ]
+        );
+        // (2 - 1) / 1.
+        assert_eq!(e[1].relative, Some(1.0));
     }
 }
