@@ -288,6 +288,13 @@ fn where_from(doc: &DocDiff) -> String {
     }
 }
 
+/// `s` with its first letter capitalised, to open a sentence.
+fn sentence(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
 /// `built by solidpend 0.1.0 (commit abc) -> solidpend 0.1.0 (commit def)`, `built by
 /// solidpend 0.1.0 on both sides (same build)`, or nothing when neither side says.
 fn builds(doc: &DocDiff) -> Option<String> {
@@ -508,7 +515,7 @@ pub fn markdown(d: &Diff) -> String {
     for doc in d.docs.iter().filter(|doc| has_news(doc)) {
         let paths = match (&doc.old_path, &doc.new_path) {
             (Some(o), Some(n)) => format!("OLD {} -> NEW {}.", code(o), code(n)),
-            _ => format!("{}.", where_from(doc)),
+            _ => format!("{}.", sentence(&where_from(doc))),
         };
         let _ = writeln!(s, "\n## {}\n\n{paths}", doc.label());
         if let Some(b) = builds(doc) {
@@ -619,7 +626,7 @@ pub fn html(d: &Diff, figure: &dyn Fn(&Path) -> Option<Vec<u8>>) -> String {
                 xml(o),
                 xml(n)
             ),
-            _ => format!("{}.", xml(&where_from(doc))),
+            _ => format!("{}.", xml(&sentence(&where_from(doc)))),
         };
         let built = builds(doc).map_or(String::new(), |b| format!(" {}", xml(&b)));
         let _ = writeln!(s, "<p>{paths}{built}</p>");
@@ -1035,6 +1042,11 @@ mod tests {
             "{t}"
         );
         assert_eq!(t.matches("theta rms error").count(), 0, "{t}");
+        assert!(
+            markdown(&d).contains("\n## scenario extra\n\nOnly in NEW: new/extra; not compared"),
+            "{}",
+            markdown(&d)
+        );
     }
 
     /// Each `<failure>`'s message, and the `<testsuites>`' attributes, by walking the XML.
