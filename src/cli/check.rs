@@ -72,9 +72,6 @@ pub(super) fn check_command(
         .iter()
         .map(|a| (a.scenario.name.as_str(), a.checks.as_slice()))
         .collect();
-    if let Some(path) = junit {
-        output::write_file(path, render::junit::render(&per_scenario).as_bytes())?;
-    }
     let rows: Vec<(&str, &CheckResult)> = per_scenario
         .iter()
         .flat_map(|(name, results)| results.iter().map(move |r| (*name, r)))
@@ -100,6 +97,14 @@ pub(super) fn check_command(
         }
         _ => None,
     };
+    if let Some(path) = junit {
+        // With --baseline, the diff's suites after the bounds': a regressed value fails there.
+        let more = compared.as_ref().map_or((0, 0, String::new()), |(d, _)| {
+            render::diff::junit_suites(d)
+        });
+        let xml = render::junit::render_with(&per_scenario, more);
+        output::write_file(path, xml.as_bytes())?;
+    }
     match format {
         Format::Text => {
             if !(compared.is_some() && rows.is_empty()) {

@@ -1,6 +1,7 @@
 //! Where two documents' inputs differ: a scenario's echo in summary.json compared key by key
-//! (lists of solvers and checks paired by their id, not their place), a sweep's file and base
-//! scenario (their text in sweep.json) line by line, a claims ledger's claims (text, measure,
+//! (lists of solvers and checks paired by their id, not their place), a sweep as its
+//! summary.json states it (and its base scenario's text line by line, where both sides kept
+//! the untracked sweep.json), a claims ledger's claims (text, measure,
 //! test) and scenarios. A diff of two different inputs is stated as such before its values.
 
 use serde::Serialize;
@@ -25,16 +26,25 @@ pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
     match old.kind {
         DocKind::Scenario => tree("", &named(&old.data), &named(&new.data), &mut out),
         DocKind::Sweep => {
-            let text = |d: &Doc, k: &str| {
+            // The sweep as its summary.json states it (axes, solvers, metric, base, [set]);
+            // the base scenario's text only where both sides kept sweep.json (untracked).
+            for key in ["sweep", "set", "thresholds", "domain_rule"] {
+                tree(
+                    key,
+                    old.data.get(key).unwrap_or(&Value::Null),
+                    new.data.get(key).unwrap_or(&Value::Null),
+                    &mut out,
+                );
+            }
+            let text = |d: &Doc| {
                 d.sweep_json
                     .as_ref()
-                    .and_then(|s| s.get(k))
+                    .and_then(|s| s.get("base_text"))
                     .and_then(Value::as_str)
-                    .unwrap_or("")
-                    .to_string()
+                    .map(str::to_string)
             };
-            for (key, shown) in [("sweep_text", "sweep file"), ("base_text", "base scenario")] {
-                lines(shown, &text(old, key), &text(new, key), &mut out);
+            if let (Some(a), Some(b)) = (text(old), text(new)) {
+                lines("base scenario", &a, &b, &mut out);
             }
         }
         DocKind::Claims => {

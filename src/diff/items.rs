@@ -69,6 +69,9 @@ pub struct Item {
     pub better: Better,
     /// At or below this the value is the reference's noise.
     pub resolution: Option<f64>,
+    /// What pairs it with the other side's, when not its subject and measure: a sweep row's
+    /// exact coordinates (its label rounds them and numbers the point).
+    pub key: Option<String>,
 }
 
 fn num(v: Option<&Value>) -> Val {
@@ -120,7 +123,15 @@ impl Out {
             val,
             better,
             resolution,
+            key: None,
         });
+    }
+
+    /// Pairs the last item pushed by `key`.
+    fn keyed(&mut self, key: String) {
+        if let Some(last) = self.0.last_mut() {
+            last.key = Some(key);
+        }
     }
 }
 
@@ -459,6 +470,8 @@ fn sweep(doc: &Doc) -> Vec<Item> {
             Better::Ranked(STATUSES),
             None,
         );
+        let key = |what: &str| format!("{}\u{0}{}\u{0}{what}", row.key, row.solver);
+        out.keyed(key("status"));
         // The reference's amplitude of theta and phi, from the row itself (max-abs over
         // relative), for the resolution of the absolute errors.
         let get = |c: &str| {
@@ -484,7 +497,16 @@ fn sweep(doc: &Doc) -> Vec<Item> {
                     _ => None,
                 }
             };
-            let what = column.replace("_dot", "'").replace('_', " ");
+            // `theta_dot_max_abs` -> `theta' max-abs error`, as a report's values read.
+            let (q, m) = [
+                ("_max_abs", "max-abs"),
+                ("_rel", "relative"),
+                ("_rms", "rms"),
+            ]
+            .iter()
+            .find_map(|(suffix, m)| column.strip_suffix(suffix).map(|q| (q, *m)))
+            .unwrap_or((column.as_str(), ""));
+            let what = format!("{} {m} error", q.replace("_dot", "'"));
             out.push(
                 &subject,
                 what,
@@ -493,6 +515,7 @@ fn sweep(doc: &Doc) -> Vec<Item> {
                 Better::Lower,
                 resolution,
             );
+            out.keyed(key(column));
         }
     }
     out.0
@@ -604,7 +627,10 @@ fn class(old: &Item, new: &Item, tolerance: f64) -> Class {
 
 /// Two sides' items joined by (subject, what): NEW's order, then what only OLD has.
 pub fn join(old: &[Item], new: &[Item], tolerance: f64) -> Vec<Entry> {
-    let key = |i: &Item| (i.subject.clone(), i.what.clone());
+    let key = |i: &Item| match &i.key {
+        Some(k) => (k.clone(), String::new()),
+        None => (i.subject.clone(), i.what.clone()),
+    };
     // A solver that failed has both a `ran`-less entry and a `failed` one: the last wins.
     let olds: HashMap<(String, String), &Item> = old.iter().map(|i| (key(i), i)).collect();
     let news: HashMap<(String, String), &Item> = new.iter().map(|i| (key(i), i)).collect();
@@ -664,6 +690,7 @@ mod tests {
             val,
             better,
             resolution,
+            key: None,
         }
     }
 

@@ -280,8 +280,24 @@ fn scenario_name(summary: &Value, path: &str) -> Result<String, InputError> {
 /// The document in `dir`, if it is one. `summary` is the summary.json given as a file.
 fn read_folder(dir: &Path, summary: Option<&Path>) -> Result<Option<Doc>, InputError> {
     let shown = |f: &str| dir.join(f);
-    if let Some(sweep) = read_json(&shown("sweep.json"))? {
-        return read_sweep(dir, sweep).map(Some);
+    // A sweep: its summary.json states the sweep; sweep.json (the files' text and the build)
+    // is untracked, so a committed sweep folder has none.
+    let sweep_json = read_json(&shown("sweep.json"))?;
+    if sweep_json.is_some() || summary.is_none() {
+        let summary_path = shown("summary.json");
+        match read_json(&summary_path)? {
+            Some(data) if data.get("sweep").is_some_and(Value::is_object) => {
+                return read_sweep(dir, data, sweep_json).map(Some);
+            }
+            None if sweep_json.is_some() => {
+                return Err(refuse(
+                    dir,
+                    "holds sweep.json but no summary.json: an unfinished sweep? finish it \
+                     with `solidpend sweep` or `sweep-merge` first",
+                ));
+            }
+            _ => {}
+        }
     }
     if let Some(claims) = read_json(&shown("claims.json"))? {
         let name = claims
@@ -350,15 +366,8 @@ fn read_folder(dir: &Path, summary: Option<&Path>) -> Result<Option<Doc>, InputE
     }))
 }
 
-fn read_sweep(dir: &Path, sweep_json: Value) -> Result<Doc, InputError> {
+fn read_sweep(dir: &Path, data: Value, sweep_json: Option<Value>) -> Result<Doc, InputError> {
     let summary_path = dir.join("summary.json");
-    let data = read_json(&summary_path)?.ok_or_else(|| {
-        refuse(
-            dir,
-            "holds sweep.json but no summary.json: an unfinished sweep? finish it with \
-             `solidpend sweep` or `sweep-merge` first",
-        )
-    })?;
     let name = data
         .pointer("/sweep/name")
         .and_then(Value::as_str)
@@ -383,7 +392,8 @@ fn read_sweep(dir: &Path, sweep_json: Value) -> Result<Doc, InputError> {
         .unwrap_or_default();
     let rows = sweep_rows(&points, &bytes, &axes)?;
     let build = sweep_json
-        .get("solidpend")
+        .as_ref()
+        .and_then(|j| j.get("solidpend"))
         .and_then(Value::as_str)
         .and_then(parse_build);
     Ok(Doc {
@@ -392,7 +402,7 @@ fn read_sweep(dir: &Path, sweep_json: Value) -> Result<Doc, InputError> {
         path: dir.display().to_string(),
         dir: Some(dir.to_path_buf()),
         data,
-        sweep_json: Some(sweep_json),
+        sweep_json,
         rows,
         build,
     })

@@ -226,11 +226,15 @@ impl Diff {
         self.counts().regressed > 0
     }
 
-    /// Exit 1 with `--strict`: any value or input moved, or a document is on one side only.
+    /// Exit 1 with `--strict`: any value, input or figure moved, or a document is on one side
+    /// only.
     pub fn any_change(&self) -> bool {
         self.entries().any(|(_, e)| e.moved())
             || self.docs_one_sided() > 0
-            || self.docs.iter().any(|d| !d.content.is_empty())
+            || self
+                .docs
+                .iter()
+                .any(|d| !d.content.is_empty() || !d.figures.is_empty())
     }
 }
 

@@ -299,8 +299,10 @@ fn sentence(s: &str) -> String {
 /// solidpend 0.1.0 on both sides (same build)`, or nothing when neither side says.
 fn builds(doc: &DocDiff) -> Option<String> {
     let shown = |b: &Option<crate::diff::Build>| {
-        b.as_ref()
-            .map_or_else(|| "an unknown build".to_string(), |b| b.to_string())
+        b.as_ref().map_or_else(
+            || "a build its files do not record (no run.json or sweep.json)".to_string(),
+            |b| b.to_string(),
+        )
     };
     match (&doc.old_build, &doc.new_build) {
         (None, None) => None,
@@ -702,18 +704,27 @@ pub fn html(d: &Diff, figure: &dyn Fn(&Path) -> Option<Vec<u8>>) -> String {
 /// that a diff where nothing moved still shows its tests. A document's changed inputs are
 /// its suite's `<system-out>`.
 pub fn junit(d: &Diff) -> String {
+    let (cases, failures, suites) = junit_suites(d);
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        s,
+        "<testsuites name=\"solidpend diff\" tests=\"{cases}\" failures=\"{failures}\">"
+    );
+    s.push_str(&suites);
+    s.push_str("</testsuites>\n");
+    s
+}
+
+/// The test suites of [`junit`] without their `<testsuites>` wrapper, with their count of
+/// test cases and failures: `check --baseline --junit` adds them to the bounds' suites.
+pub fn junit_suites(d: &Diff) -> (usize, usize, String) {
     let c = d.counts();
     let cases: usize = d
         .docs
         .iter()
         .map(|doc| doc.entries.iter().filter(|e| e.moved()).count() + 1)
         .sum();
-    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let _ = writeln!(
-        s,
-        "<testsuites name=\"solidpend diff\" tests=\"{cases}\" failures=\"{}\">",
-        c.regressed
-    );
+    let mut s = String::new();
     for doc in &d.docs {
         let label = xml(&doc.label());
         let moved: Vec<&Entry> = doc.entries.iter().filter(|e| e.moved()).collect();
@@ -765,8 +776,7 @@ pub fn junit(d: &Diff) -> String {
         }
         s.push_str("  </testsuite>\n");
     }
-    s.push_str("</testsuites>\n");
-    s
+    (cases, c.regressed, s)
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 //! `[check]` results as JUnit XML: one test suite per scenario, one test case per bound, so a
-//! CI system shows every bound as a test.
+//! CI system shows every bound as a test; with `--baseline`, the diff's suites after them.
 
 use std::fmt::Write as _;
 
@@ -19,13 +19,22 @@ pub fn case_name(r: &CheckResult) -> String {
 
 /// JUnit XML for `(scenario, results)` in order.
 pub fn render(scenarios: &[(&str, &[CheckResult])]) -> String {
+    render_with(scenarios, (0, 0, String::new()))
+}
+
+/// [`render`] with more suites after the bounds' (`check --baseline`'s diff, from
+/// `render::diff::junit_suites`): their test cases, failures and XML.
+pub fn render_with(
+    scenarios: &[(&str, &[CheckResult])],
+    (more_cases, more_failures, more): (usize, usize, String),
+) -> String {
     let all: Vec<&CheckResult> = scenarios.iter().flat_map(|(_, r)| r.iter()).collect();
-    let failures = all.iter().filter(|r| !r.passed()).count();
+    let failures = all.iter().filter(|r| !r.passed()).count() + more_failures;
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         s,
         "<testsuites name=\"solidpend check\" tests=\"{}\" failures=\"{failures}\">",
-        all.len()
+        all.len() + more_cases
     );
     for (name, cases) in scenarios {
         let fails = cases.iter().filter(|r| !r.passed()).count();
@@ -65,6 +74,7 @@ pub fn render(scenarios: &[(&str, &[CheckResult])]) -> String {
         }
         s.push_str("  </testsuite>\n");
     }
+    s.push_str(&more);
     s.push_str("</testsuites>\n");
     s
 }
