@@ -11,6 +11,7 @@ mod cli;
 mod closed_form;
 mod convergence;
 mod corpus;
+mod diff;
 mod docs;
 mod engine;
 mod engine_pairs;
