@@ -73,7 +73,7 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         baseline: Option<PathBuf>,
         /// With --baseline: a relative change up to REL is unchanged.
-        #[arg(long, value_name = "REL", default_value_t = solidpend::diff::DEFAULT_TOLERANCE, requires = "baseline")]
+        #[arg(long, value_name = "REL", allow_negative_numbers = true, default_value_t = solidpend::diff::DEFAULT_TOLERANCE, requires = "baseline")]
         tolerance: f64,
         /// With --baseline: exit 1 on any change, not only a regression.
         #[arg(long, requires = "baseline")]
@@ -87,7 +87,7 @@ enum Command {
         new: PathBuf,
         /// A relative change up to REL is unchanged (as is a value below the reference's
         /// measured resolution on both sides).
-        #[arg(long, value_name = "REL", default_value_t = solidpend::diff::DEFAULT_TOLERANCE)]
+        #[arg(long, value_name = "REL", allow_negative_numbers = true, default_value_t = solidpend::diff::DEFAULT_TOLERANCE)]
         tolerance: f64,
         #[arg(long, value_enum, default_value_t = diff::DiffFormat::Text)]
         format: diff::DiffFormat,

@@ -157,6 +157,22 @@ fn scenario(s: &Value) -> Vec<Item> {
     } else {
         ROUND_OFF
     };
+    // The diagnostics' round-off floors: a drift (m) at 1e-11 of the string's length, an
+    // energy residual (J) at 1e-11 of the energy the residual is a difference of, m g (l + h)
+    // (rapier-multibody's drift is 0 by construction and 1.1e-16 m in another build: the
+    // same). The energy budget over the oscillation energy scales the same floor by it.
+    let param = |k: &str| {
+        s.pointer(&format!("/scenario/params/{k}"))
+            .and_then(Value::as_f64)
+            .unwrap_or(0.0)
+    };
+    let drift_floor = ROUND_OFF * param("l");
+    let energy_floor = ROUND_OFF * param("m") * param("g") * (param("l") + param("h"));
+    let budget_floor = s
+        .pointer("/engines/energy_scale_j")
+        .and_then(Value::as_f64)
+        .filter(|e| *e > 0.0)
+        .map(|e| energy_floor / e);
     let res = |q: &str, metric: &str| Some(if metric == "relative" { r } else { r * amp(q) });
     for v in solvers {
         let Some(id) = v.get("id").and_then(Value::as_str) else {
@@ -197,23 +213,36 @@ fn scenario(s: &Value) -> Vec<Item> {
             convergence(&mut out, id, c, r * angle_amp, &res);
         }
         if let Some(d) = v.get("diagnostics") {
-            let diag: [(&str, &str, &'static str, Better); 5] = [
-                ("min_tension_n", "min tension", "N", Better::Neither),
-                ("first_slack_s", "first slack", "s", Better::Neither),
+            let diag: [(&str, &str, &'static str, Better, Option<f64>); 5] = [
+                ("min_tension_n", "min tension", "N", Better::Neither, None),
+                ("first_slack_s", "first slack", "s", Better::Neither, None),
                 (
                     "max_abs_energy_residual_j",
                     "max |energy residual|",
                     "J",
                     Better::Lower,
+                    Some(energy_floor),
                 ),
-                ("max_abs_drift_m", "max |drift|", "m", Better::Lower),
-                ("slack_fraction", "slack fraction", "", Better::Neither),
+                (
+                    "max_abs_drift_m",
+                    "max |drift|",
+                    "m",
+                    Better::Lower,
+                    Some(drift_floor),
+                ),
+                (
+                    "slack_fraction",
+                    "slack fraction",
+                    "",
+                    Better::Neither,
+                    None,
+                ),
             ];
-            for (key, what, unit, better) in diag {
+            for (key, what, unit, better, resolution) in diag {
                 // A diagnostic its solver does not provide is null on both sides: skipped.
                 let val = num(d.get(key));
                 if val != Val::Null || key == "first_slack_s" {
-                    out.push(id, what, unit, val, better, None);
+                    out.push(id, what, unit, val, better, resolution);
                 }
             }
         }
@@ -297,7 +326,7 @@ fn scenario(s: &Value) -> Vec<Item> {
                 "",
                 num(e.pointer("/energy/max_relative")),
                 Better::Lower,
-                None,
+                budget_floor,
             );
         }
         for p in engines

@@ -38,7 +38,8 @@ pub const RESOLUTION_RULE: &str = "a value is below the resolution when it is at
     convergence study states (twice the reference's difference from a run at 100x tighter \
     tolerances) over the larger angle amplitude, and the round-off floor 1e-11 when the \
     scenario has no study (in a sweep's rows, always the floor, on the point's own \
-    amplitude); two values both below their side's resolution are unchanged";
+    amplitude); a drift's floor is 1e-11 of the string's length and an energy residual's \
+    1e-11 of m g (l + h); two values both below their side's resolution are unchanged";
 
 /// How one value compares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]

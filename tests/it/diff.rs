@@ -571,8 +571,13 @@ fn the_committed_reports_folder_is_unchanged_against_itself() {
 fn a_committed_sweep_folder_is_read_as_a_sweep() {
     // The committed sweeps hold points.csv and summary.json but not sweep.json, which
     // .gitignore leaves out (it records local paths): still a sweep, with a status per row.
-    let sweep = committed("sweeps/first-harmonic");
-    assert!(!sweep.join("sweep.json").exists());
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = dir.path().join("first-harmonic");
+    std::fs::create_dir(&sweep).unwrap();
+    // The files a clone has (a working tree may also hold the untracked sweep.json).
+    for f in ["summary.json", "points.csv", "report.md"] {
+        std::fs::copy(committed("sweeps/first-harmonic").join(f), sweep.join(f)).unwrap();
+    }
     let r = exec(&["diff", s(&sweep), s(&sweep), "--format", "json"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let d: Value = serde_json::from_str(&r.stdout).unwrap();
@@ -683,10 +688,13 @@ fn a_sweep_point_that_starts_failing_is_the_one_status_regressed() {
             "{e}"
         );
     }
-    // The sweep file's one changed line is stated.
+    // The sweep's one changed setting is stated, as its summary.json holds the [set] table.
     let changes = content(&d);
     assert_eq!(changes.len(), 1, "{changes:?}");
-    assert!(changes[0].0.starts_with("sweep file"), "{changes:?}");
+    assert_eq!(
+        changes[0].0, "set.solvers.formula.first-harmonic.theta",
+        "{changes:?}"
+    );
     assert!(changes[0].2.contains("0 * (1 / (eps - 5))"), "{changes:?}");
     assert!(!changes[0].1.contains("eps - 5"), "{changes:?}");
     assert_eq!(code, 1);
