@@ -13,29 +13,6 @@ use solidpend::spec::SolverId;
 use super::progress::Progress;
 use super::{CliError, Format, load_all};
 
-/// `--junit PATH` may not be a folder or one of the scenarios being read.
-fn check_junit(path: &Path, scenarios: &[PathBuf]) -> Result<(), CliError> {
-    let refuse = |why: &str| {
-        Err(CliError::Input(solidpend::error::InputError::Argument {
-            message: format!("--junit {}: {why}", path.display()),
-        }))
-    };
-    if path.is_dir() {
-        return refuse("is a folder; give the XML file's name");
-    }
-    output::check_names(path)?;
-    let parent = path.parent().unwrap_or(Path::new("."));
-    super::check_writable(parent, "--junit's folder")?;
-    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if scenarios.iter().any(|s| same(s, path)) {
-        return refuse("is one of the scenario files being checked; it would be overwritten");
-    }
-    Ok(())
-}
-
 pub(super) fn check_command(
     paths: &[PathBuf],
     format: Format,
@@ -45,13 +22,19 @@ pub(super) fn check_command(
 ) -> Result<(), CliError> {
     let pool = super::pool(jobs)?;
     if let Some(path) = junit {
-        check_junit(path, paths)?;
+        let files: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
+        let folders: Vec<&Path> = baseline.map(|(dir, _, _)| dir).into_iter().collect();
+        super::diff::check_junit(path, &folders, &files)?;
     }
     // The baseline is read, and refused if it is not one, before any work.
     let base = baseline
         .map(|(dir, _, _)| super::diff::load_baseline(dir))
         .transpose()?;
-    let prepared = load_all(paths)?
+    let scenarios = load_all(paths)?;
+    if let (Some(side), Some((dir, _, _))) = (&base, baseline) {
+        super::diff::check_baseline_matches(side, dir, &scenarios)?;
+    }
+    let prepared = scenarios
         .into_iter()
         .map(|s| analysis::prepare(s, None))
         .collect::<Result<Vec<Prepared>, _>>()?;

@@ -24,7 +24,15 @@ const NONE: &str = "(none)";
 pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
     let mut out = Vec::new();
     match old.kind {
-        DocKind::Scenario => tree("", &named(&old.data), &named(&new.data), &mut out),
+        DocKind::Scenario => {
+            let aliases = aliases(&old.data, &new.data);
+            tree(
+                "",
+                &named(&old.data, &aliases),
+                &named(&new.data, &aliases),
+                &mut out,
+            );
+        }
         DocKind::Sweep => {
             // The sweep as its summary.json states it (axes, solvers, metric, base, [set]);
             // the base scenario's text only where both sides kept sweep.json (untracked).
@@ -46,6 +54,7 @@ pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
             if let (Some(a), Some(b)) = (text(old), text(new)) {
                 lines("base scenario", &a, &b, &mut out);
             }
+            groups(old, new, &mut out);
         }
         DocKind::Claims => {
             for key in ["scenarios", "worlds"] {
@@ -79,20 +88,47 @@ pub fn changes(old: &Doc, new: &Doc) -> Vec<ContentChange> {
     out
 }
 
-/// The scenario's echo with each solver setting named by the id it ran as (an engine's
-/// setting carries no id of its own): the solver whose config in summary.json it is.
-fn named(summary: &Value) -> Value {
+/// What tells one solver setting from another of its kind: its engine, string, precision,
+/// variant and integrator (never a setting that may change, such as dt or substeps).
+fn setting_key(v: &Value) -> String {
+    [
+        "kind",
+        "engine",
+        "string",
+        "precision",
+        "variant",
+        "integrator",
+    ]
+    .iter()
+    .filter_map(|f| v.get(*f).and_then(Value::as_str))
+    .collect::<Vec<_>>()
+    .join(" ")
+}
+
+/// The solver ids each side's runs give their settings (an engine's setting carries no id of
+/// its own), by [`setting_key`]: from both sides, so that a solver that ran on one side and
+/// failed on the other (and so has no config there) is named alike on both.
+fn aliases<'a>(a: &'a Value, b: &'a Value) -> Vec<(String, &'a str)> {
+    [a, b]
+        .iter()
+        .flat_map(|summary| {
+            summary
+                .get("solvers")
+                .and_then(Value::as_array)
+                .into_iter()
+                .flatten()
+        })
+        .filter_map(|r| Some((setting_key(r.get("config")?), r.get("id")?.as_str()?)))
+        .collect()
+}
+
+/// The scenario's echo with each solver setting named by the id it ran as.
+fn named(summary: &Value, aliases: &[(String, &str)]) -> Value {
     let mut scenario = summary.get("scenario").cloned().unwrap_or(Value::Null);
-    let runs: Vec<(&Value, &str)> = summary
-        .get("solvers")
-        .and_then(Value::as_array)
-        .into_iter()
-        .flatten()
-        .filter_map(|r| Some((r.get("config")?, r.get("id")?.as_str()?)))
-        .collect();
     if let Some(list) = scenario.get_mut("solvers").and_then(Value::as_array_mut) {
         for setting in list.iter_mut().filter(|v| v.get("id").is_none()) {
-            if let Some((_, id)) = runs.iter().find(|(c, _)| *c == setting)
+            let key = setting_key(setting);
+            if let Some((_, id)) = aliases.iter().find(|(k, _)| *k == key)
                 && let Some(o) = setting.as_object_mut()
             {
                 o.insert("id".into(), Value::String(id.to_string()));
@@ -129,15 +165,8 @@ fn element_key(v: &Value, i: usize) -> String {
     if let (Some(a), Some(q), Some(m)) = (s("solver"), s("quantity"), s("metric")) {
         return format!("{a} {q} {m}");
     }
-    if let Some(k) = s("kind") {
-        let parts: Vec<&str> = std::iter::once(k)
-            .chain(
-                ["engine", "string", "precision", "variant"]
-                    .iter()
-                    .filter_map(|f| s(f)),
-            )
-            .collect();
-        return parts.join(" ");
+    if s("kind").is_some() {
+        return setting_key(v);
     }
     if let Some(n) = s("name") {
         return n.to_string();
@@ -243,6 +272,40 @@ fn lines(what: &str, old: &str, new: &str, out: &mut Vec<ContentChange>) {
             key: format!("{what}, line {}", first.map_or(0, |i| i + 1)),
             old: or_none(removed),
             new: or_none(added),
+        });
+    }
+}
+
+/// The points whose groups (what the base scenario derives at their coordinates) differ: the
+/// base changed, though a committed sweep keeps no copy of it. One change, with the first
+/// such point as the example.
+fn groups(old: &Doc, new: &Doc, out: &mut Vec<ContentChange>) {
+    let olds: std::collections::HashMap<&str, &str> = old
+        .rows
+        .iter()
+        .map(|r| (r.key.as_str(), r.groups.as_str()))
+        .collect();
+    let mut seen = std::collections::HashSet::new();
+    let mut differ: Vec<(&str, &str, &str)> = Vec::new();
+    for r in &new.rows {
+        if !seen.insert(r.key.as_str()) {
+            continue;
+        }
+        if let Some(g) = olds.get(r.key.as_str())
+            && *g != r.groups
+        {
+            differ.push((r.label.as_str(), g, r.groups.as_str()));
+        }
+    }
+    if let Some((label, a, b)) = differ.first() {
+        out.push(ContentChange {
+            key: format!(
+                "the points' groups (from the base scenario) at {} of {} points, e.g. {label}",
+                differ.len(),
+                seen.len()
+            ),
+            old: a.to_string(),
+            new: b.to_string(),
         });
     }
 }

@@ -127,6 +127,26 @@ impl Out {
         });
     }
 
+    /// `what`, or `what #n` when `subject` already has n - 1 items of that measure.
+    fn occurrence(&self, subject: &str, what: &str) -> String {
+        let n = self
+            .0
+            .iter()
+            .filter(|i| {
+                i.subject == subject
+                    && (i.what == what
+                        || i.what
+                            .strip_prefix(what)
+                            .is_some_and(|r| r.starts_with(" #")))
+            })
+            .count();
+        if n == 0 {
+            what.to_string()
+        } else {
+            format!("{what} #{}", n + 1)
+        }
+    }
+
     /// Pairs the last item pushed by `key`.
     fn keyed(&mut self, key: String) {
         if let Some(last) = self.0.last_mut() {
@@ -271,19 +291,15 @@ fn scenario(s: &Value) -> Vec<Item> {
         .flatten()
     {
         let solver = c.get("solver").and_then(Value::as_str).unwrap_or("?");
-        let bound = match (
-            c.get("min").and_then(Value::as_f64),
-            c.get("max").and_then(Value::as_f64),
-        ) {
-            (Some(lo), Some(hi)) => format!("in [{}, {}]", super::sig(lo), super::sig(hi)),
-            (Some(lo), None) => format!(">= {}", super::sig(lo)),
-            (None, Some(hi)) => format!("<= {}", super::sig(hi)),
-            (None, None) => String::new(),
-        };
-        let what = format!(
-            "check {} {} {bound}",
-            c.get("quantity").and_then(Value::as_str).unwrap_or("?"),
-            c.get("metric").and_then(Value::as_str).unwrap_or("?"),
+        // Keyed by solver, quantity and metric, not the bound: a bound edited and failing is
+        // a check that regressed (the bound's edit is stated as an input difference).
+        let what = out.occurrence(
+            solver,
+            &format!(
+                "check {} {}",
+                c.get("quantity").and_then(Value::as_str).unwrap_or("?"),
+                c.get("metric").and_then(Value::as_str).unwrap_or("?"),
+            ),
         );
         out.push(
             solver,
@@ -300,12 +316,15 @@ fn scenario(s: &Value) -> Vec<Item> {
         .into_iter()
         .flatten()
     {
+        // Keyed by code and occurrence (one code can be raised for several solvers), its
+        // message the value: a message that changes (its numbers) is `changed`.
         let code = w.get("code").and_then(Value::as_str).unwrap_or("?");
+        let what = out.occurrence("warnings", &format!("warning {code}"));
         out.push(
             "warnings",
-            code.to_string(),
+            what,
             "",
-            Val::Word("raised".into()),
+            num(w.get("message")),
             Better::Neither,
             None,
         );
@@ -509,7 +528,8 @@ fn sweep(doc: &Doc) -> Vec<Item> {
                 .find(|(n, _)| n == c)
                 .and_then(|(_, v)| *v)
         };
-        for (column, v) in &row.metrics {
+        // An empty cell (the reference's own row, a refused solver) states nothing.
+        for (column, v) in row.metrics.iter().filter(|(_, v)| v.is_some()) {
             let unit = if column.ends_with("_rel") {
                 ""
             } else if column.contains("_dot_") {
@@ -625,6 +645,15 @@ fn class(old: &Item, new: &Item, tolerance: f64) -> Class {
             if a == b || (a.is_nan() && b.is_nan()) {
                 return Class::Unchanged;
             }
+            // An infinity or a NaN on one side is never within a tolerance: for an error it
+            // is the worst value there is (the tolerance test below would pass inf).
+            if !(a.is_finite() && b.is_finite()) {
+                return match new.better {
+                    Better::Lower if b.is_finite() => Class::Improved,
+                    Better::Lower => Class::Regressed,
+                    _ => Class::Changed,
+                };
+            }
             if let (Some(ro), Some(rn)) = (old.resolution, new.resolution)
                 && a.abs() <= ro
                 && b.abs() <= rn
@@ -650,6 +679,10 @@ fn class(old: &Item, new: &Item, tolerance: f64) -> Class {
             _ => Class::Changed,
         },
         (Val::Null, Val::Null) => Class::Unchanged,
+        // An error that is no longer stated (a NaN serializes as null) is a regression; one
+        // that now is, an improvement.
+        (Val::Num(_), Val::Null) if new.better == Better::Lower => Class::Regressed,
+        (Val::Null, Val::Num(_)) if new.better == Better::Lower => Class::Improved,
         _ => Class::Changed,
     }
 }

@@ -15,7 +15,6 @@ use serde_json::Value;
 
 use super::{Build, FigurePair};
 use crate::error::InputError;
-use crate::output::read_if_exists as read_regular;
 
 /// How deep below a folder documents are searched for: `reports/` holds `mujoco/<name>/` and
 /// `sweeps/<name>/`, two levels; one more for a folder of such folders.
@@ -54,8 +53,10 @@ impl DocKind {
 /// One row of a sweep's points.csv, as the diff keys it.
 #[derive(Clone, Debug)]
 pub struct SweepRow {
-    /// The point's coordinates and groups, exactly as written: the point's identity.
+    /// The point's coordinates on the sweep's axes, exactly as written: the point's identity.
     pub key: String,
+    /// Its other columns (the groups the base scenario gives it), as written.
+    pub groups: String,
     /// `point 12 (eps = 5, delta = 0.001)`.
     pub label: String,
     pub solver: String,
@@ -123,6 +124,37 @@ impl Side {
     }
 }
 
+/// A regular file's bytes, `None` when nothing is there. A FIFO, a device or a folder at the
+/// name is refused without blocking: opened with `O_NONBLOCK`, checked by `fstat` before a
+/// byte is read.
+fn read_regular(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
+    use std::io::Read as _;
+    use std::os::unix::fs::OpenOptionsExt as _;
+    let file = match fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK | libc::O_CLOEXEC)
+        .open(path)
+    {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(refuse(path, format!("cannot read it: {e}"))),
+    };
+    let meta = file
+        .metadata()
+        .map_err(|e| refuse(path, format!("cannot read it: {e}")))?;
+    if !meta.is_file() {
+        return Err(refuse(
+            path,
+            "is not a regular file (a FIFO, a device or a folder), so not a report's file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    let mut file = file;
+    file.read_to_end(&mut bytes)
+        .map_err(|e| refuse(path, format!("cannot read it: {e}")))?;
+    Ok(Some(bytes))
+}
+
 fn refuse(path: &Path, problem: impl Into<String>) -> InputError {
     InputError::Folder {
         path: path.display().to_string(),
@@ -169,7 +201,11 @@ pub fn load(path: &Path, which: &str) -> Result<Side, InputError> {
         });
     }
     let mut docs = Vec::new();
-    scan(path, DEPTH, &mut docs)?;
+    let mut seen = std::collections::HashSet::new();
+    if let Ok(real) = path.canonicalize() {
+        seen.insert(real);
+    }
+    scan(path, DEPTH, &mut seen, &mut docs)?;
     if docs.is_empty() {
         return Err(refuse(
             path,
@@ -221,27 +257,41 @@ fn refuse_duplicates(docs: &[Doc], which: &str) -> Result<(), InputError> {
     Ok(())
 }
 
-/// The documents below `dir`, in path order.
-fn scan(dir: &Path, depth: usize, out: &mut Vec<Doc>) -> Result<(), InputError> {
+/// The documents below `dir`, in path order. Symbolic links to folders are followed (a
+/// report kept elsewhere is still a report), each real folder visited once, so a link loop
+/// ends; a folder that cannot be listed is refused, naming it.
+fn scan(
+    dir: &Path,
+    depth: usize,
+    seen: &mut std::collections::HashSet<PathBuf>,
+    out: &mut Vec<Doc>,
+) -> Result<(), InputError> {
     if depth == 0 {
         return Ok(());
     }
     let mut subs: Vec<PathBuf> = fs::read_dir(dir)
         .map_err(|e| refuse(dir, format!("cannot list it: {e}")))?
         .filter_map(|e| e.ok())
-        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
         .map(|e| e.path())
+        .filter(|p| p.is_dir())
         .filter(|p| {
-            p.file_name()
-                .and_then(|f| f.to_str())
-                .is_some_and(|f| !f.starts_with('.') && f != "shards")
+            p.file_name().is_some_and(|f| {
+                let f = f.to_string_lossy();
+                !f.starts_with('.') && f != "shards"
+            })
         })
         .collect();
     subs.sort();
     for sub in subs {
+        let Ok(real) = sub.canonicalize() else {
+            continue;
+        };
+        if !seen.insert(real) {
+            continue;
+        }
         match read_folder(&sub, None)? {
             Some(doc) => out.push(doc),
-            None => scan(&sub, depth - 1, out)?,
+            None => scan(&sub, depth - 1, seen, out)?,
         }
     }
     Ok(())
@@ -391,6 +441,23 @@ fn read_sweep(dir: &Path, data: Value, sweep_json: Option<Value>) -> Result<Doc,
         })
         .unwrap_or_default();
     let rows = sweep_rows(&points, &bytes, &axes)?;
+    // Every row is counted in summary.json: a points.csv cut at a line's end is caught here.
+    let counted: Option<u64> = data
+        .pointer("/summary/counts")
+        .and_then(Value::as_object)
+        .map(|c| c.values().filter_map(Value::as_u64).sum());
+    if let Some(n) = counted
+        && n != rows.len() as u64
+    {
+        return Err(refuse(
+            &points,
+            format!(
+                "holds {} rows where its summary.json counts {n}: truncated, or not this \
+                 sweep's?",
+                rows.len()
+            ),
+        ));
+    }
     let build = sweep_json
         .as_ref()
         .and_then(|j| j.get("solidpend"))
@@ -459,11 +526,21 @@ fn sweep_rows(path: &Path, bytes: &[u8], axes: &[String]) -> Result<Vec<SweepRow
                 header.len()
             )));
         }
-        let key = keys
-            .iter()
-            .map(|&i| format!("{}={}", header[i], &record[i]))
-            .collect::<Vec<_>>()
-            .join(",");
+        let cells = |cols: &mut dyn Iterator<Item = &usize>| {
+            cols.map(|&i| format!("{}={}", header[i], &record[i]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        // A point is its axes' coordinates; the groups a base scenario derives from them are
+        // compared as an input (a base edited in place shifts every group, not the point).
+        let (key, groups) = if shown.is_empty() {
+            (cells(&mut keys.iter()), String::new())
+        } else {
+            (
+                cells(&mut shown.iter()),
+                cells(&mut keys.iter().filter(|i| !shown.contains(i))),
+            )
+        };
         let label_cols = if shown.is_empty() { &keys } else { &shown };
         let label = format!(
             "point {} ({})",
@@ -494,6 +571,7 @@ fn sweep_rows(path: &Path, bytes: &[u8], axes: &[String]) -> Result<Vec<SweepRow
             .collect::<Result<Vec<_>, InputError>>()?;
         rows.push(SweepRow {
             key,
+            groups,
             label,
             solver: record[solver].to_string(),
             status: record[status].to_string(),

@@ -253,7 +253,7 @@ pub fn compare(old: &Side, new: &Side, tolerance: f64) -> Result<Diff, InputErro
     let docs = pairs
         .into_iter()
         .map(|(o, n)| compare_docs(o, n, tolerance))
-        .collect();
+        .collect::<Result<_, _>>()?;
     Ok(Diff {
         old: old.path.clone(),
         new: new.path.clone(),
@@ -262,10 +262,38 @@ pub fn compare(old: &Side, new: &Side, tolerance: f64) -> Result<Diff, InputErro
     })
 }
 
-fn compare_docs(old: Option<&Doc>, new: Option<&Doc>, tolerance: f64) -> DocDiff {
+/// A document's items, refused when two state the same value (a solver id twice, a sweep's
+/// row twice): which one to compare would be a guess.
+fn unique_items(doc: &Doc) -> Result<Vec<Item>, InputError> {
+    let items = items::items(doc);
+    let mut seen = std::collections::HashSet::with_capacity(items.len());
+    for i in &items {
+        let key = match &i.key {
+            Some(k) => (k.as_str(), ""),
+            None => (i.subject.as_str(), i.what.as_str()),
+        };
+        if !seen.insert(key) {
+            return Err(InputError::Folder {
+                path: doc.path.clone(),
+                problem: format!(
+                    "states `{}` of {} twice, so the diff cannot tell which to compare: a \
+                     file edited by hand, or two runs merged?",
+                    i.what, i.subject
+                ),
+            });
+        }
+    }
+    Ok(items)
+}
+
+fn compare_docs(
+    old: Option<&Doc>,
+    new: Option<&Doc>,
+    tolerance: f64,
+) -> Result<DocDiff, InputError> {
     let any = old.or(new).expect("a pair has a side");
-    let old_items = old.map(items::items).unwrap_or_default();
-    let new_items = new.map(items::items).unwrap_or_default();
+    let old_items = old.map(unique_items).transpose()?.unwrap_or_default();
+    let new_items = new.map(unique_items).transpose()?.unwrap_or_default();
     let entries = items::join(&old_items, &new_items, tolerance);
     let content = match (old, new) {
         (Some(o), Some(n)) => content::changes(o, n),
@@ -275,7 +303,7 @@ fn compare_docs(old: Option<&Doc>, new: Option<&Doc>, tolerance: f64) -> DocDiff
         (Some(o), Some(n)) => load::changed_figures(o, n),
         _ => Vec::new(),
     };
-    DocDiff {
+    Ok(DocDiff {
         kind: any.kind,
         name: any.name.clone(),
         old_path: old.map(|d| d.path.clone()),
@@ -285,7 +313,7 @@ fn compare_docs(old: Option<&Doc>, new: Option<&Doc>, tolerance: f64) -> DocDiff
         content,
         entries,
         figures,
-    }
+    })
 }
 
 /// `v` to three significant figures, as the reports print it.

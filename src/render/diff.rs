@@ -273,7 +273,24 @@ pub fn summary(d: &Diff) -> String {
 
 /// Whether a document gets a section: a moved value, a changed input, or one side only.
 fn has_news(doc: &DocDiff) -> bool {
-    !two_sided(doc) || !doc.content.is_empty() || doc.entries.iter().any(Entry::moved)
+    !two_sided(doc)
+        || !doc.content.is_empty()
+        || !doc.figures.is_empty()
+        || doc.entries.iter().any(Entry::moved)
+}
+
+/// `Figures that differ: errors.svg, phase.svg (diff.html shows them side by side).`
+fn figures_line(doc: &DocDiff) -> Option<String> {
+    (!doc.figures.is_empty()).then(|| {
+        format!(
+            "Figures that differ: {} (diff.html shows them side by side).",
+            doc.figures
+                .iter()
+                .map(|f| f.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })
 }
 
 /// `(OLD reports/a -> NEW /tmp/b)` or `(only in NEW: /tmp/b; not compared, its 40 values
@@ -482,6 +499,9 @@ pub fn text(d: &Diff) -> String {
                 let _ = writeln!(s, "    {}", content_line(c));
             }
         }
+        if let Some(f) = figures_line(doc) {
+            let _ = writeln!(s, "  {}", wrap(&f, "  "));
+        }
         if two_sided(doc)
             && let Some(t) = table(doc)
         {
@@ -534,6 +554,9 @@ pub fn markdown(d: &Diff) -> String {
                     code(&short(&c.new))
                 );
             }
+        }
+        if let Some(f) = figures_line(doc) {
+            let _ = writeln!(s, "\n{f}");
         }
         if two_sided(doc)
             && let Some(t) = table(doc)

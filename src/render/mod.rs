@@ -104,9 +104,20 @@ pub fn html_head(title: &str, extra_css: &str) -> String {
     )
 }
 
-/// Escapes text for XML character data and attributes.
+/// Escapes text for XML character data and attributes. Control characters XML 1.0 cannot
+/// hold (all below U+0020 but tab, newline and carriage return) become U+FFFD, so that a
+/// scenario's description with a stray BEL still gives well-formed XML.
 pub fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
+    s.chars()
+        .map(|c| {
+            if (c as u32) < 0x20 && !matches!(c, '\t' | '\n' | '\r') {
+                '\u{FFFD}'
+            } else {
+                c
+            }
+        })
+        .collect::<String>()
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")

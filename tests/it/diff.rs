@@ -386,14 +386,16 @@ fn a_longer_run_never_improves_a_max_abs_error() {
     for e in entries(&d) {
         match class(e) {
             "gone" => {
-                let w = what(e).to_string();
+                // `warning <code>`: a warning is keyed by its code (and occurrence).
+                let w = what(e).trim_start_matches("warning ").to_string();
                 assert!(
                     subject(e) == "warnings" && was.contains(&w) && !is.contains(&w),
                     "{e}"
                 );
             }
             "new" => {
-                let w = what(e).to_string();
+                // `warning <code>`: a warning is keyed by its code (and occurrence).
+                let w = what(e).trim_start_matches("warning ").to_string();
                 assert!(
                     subject(e) == "warnings" && is.contains(&w) && !was.contains(&w),
                     "{e}"
