@@ -12,6 +12,7 @@ mod closed_form;
 mod convergence;
 mod corpus;
 mod diff;
+mod diff_guards;
 mod docs;
 mod engine;
 mod engine_pairs;
