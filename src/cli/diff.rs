@@ -68,7 +68,9 @@ fn placed(p: &Path) -> Option<PathBuf> {
 fn inside_any(p: &Path, inputs: &[&Path]) -> Option<PathBuf> {
     let target = placed(p)?;
     inputs.iter().find_map(|i| {
-        let i = i.canonicalize().ok()?;
+        // Placed, not canonicalized: `--out`'s DIR/diff is an input of `--junit` before it
+        // exists.
+        let i = placed(i)?;
         let root = if i.is_file() {
             i.parent()?.to_path_buf()
         } else {

@@ -441,6 +441,20 @@ fn read_sweep(dir: &Path, data: Value, sweep_json: Option<Value>) -> Result<Doc,
         })
         .unwrap_or_default();
     let rows = sweep_rows(&points, &bytes, &axes)?;
+    // A row stated twice (two runs' rows merged by hand) cannot be paired.
+    let mut seen = std::collections::HashSet::with_capacity(rows.len());
+    if let Some(r) = rows
+        .iter()
+        .find(|r| !seen.insert((r.key.as_str(), r.solver.as_str())))
+    {
+        return Err(refuse(
+            &points,
+            format!(
+                "states the row of {} {} twice, so the diff cannot tell which to compare",
+                r.label, r.solver
+            ),
+        ));
+    }
     // Every row is counted in summary.json: a points.csv cut at a line's end is caught here.
     let counted: Option<u64> = data
         .pointer("/summary/counts")
@@ -452,9 +466,13 @@ fn read_sweep(dir: &Path, data: Value, sweep_json: Option<Value>) -> Result<Doc,
         return Err(refuse(
             &points,
             format!(
-                "holds {} rows where its summary.json counts {n}: truncated, or not this \
-                 sweep's?",
-                rows.len()
+                "holds {} rows where its summary.json counts {n}: {}",
+                rows.len(),
+                if (rows.len() as u64) < n {
+                    "truncated?"
+                } else {
+                    "rows added by hand, or not this sweep's points.csv?"
+                }
             ),
         ));
     }
