@@ -679,15 +679,19 @@ pub(super) fn changed_figures(old: &Doc, new: &Doc) -> Vec<FigurePair> {
         v.sort();
         v
     };
-    let olds = svgs(od);
-    svgs(nd)
+    // Every figure either side has: one on one side only differs too (its missing side
+    // reads as absent), and so does one that cannot be read as a regular file.
+    let mut names = svgs(od);
+    names.extend(svgs(nd));
+    names.sort();
+    names.dedup();
+    names
         .into_iter()
-        .filter(|f| olds.contains(f))
         .filter_map(|f| {
             let (o, n) = (od.join(&f), nd.join(&f));
-            let a = read_regular(&o).ok()??;
-            let b = read_regular(&n).ok()??;
-            (a != b).then_some(FigurePair {
+            let a = read_regular(&o).ok().flatten();
+            let b = read_regular(&n).ok().flatten();
+            (a.is_none() || a != b).then_some(FigurePair {
                 name: f,
                 old: o,
                 new: n,

@@ -123,7 +123,8 @@ impl std::fmt::Display for Build {
     }
 }
 
-/// A figure present on both sides whose bytes differ.
+/// A figure whose bytes differ on the two sides, or that one side lacks (its path there
+/// names where it would be).
 #[derive(Clone, Debug, Serialize)]
 pub struct FigurePair {
     /// The file's name, `errors.svg`.

@@ -699,7 +699,7 @@ pub fn html(d: &Diff, figure: &dyn Fn(&Path) -> Option<Vec<u8>>) -> String {
                     None => {
                         let _ = write!(
                             s,
-                            "<p class=\"missing\">figure unreadable: {}</p>",
+                            "<p class=\"missing\">figure absent or unreadable: {}</p>",
                             xml(&shown)
                         );
                     }
@@ -1201,7 +1201,7 @@ mod tests {
         while reader.read_event().expect("well-formed") != Event::Eof {}
         // Unreadable figures are said to be.
         let h = html(&d, &|_: &Path| None);
-        assert_eq!(h.matches("figure unreadable").count(), 2);
+        assert_eq!(h.matches("figure absent or unreadable").count(), 2);
         assert!(!h.contains("base64,"));
     }
 

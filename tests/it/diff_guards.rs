@@ -817,3 +817,38 @@ fn a_sweep_whose_base_changed_pairs_its_rows_and_states_the_groups() {
     assert_eq!(code, 0);
     assert_eq!(exec(&["diff", s(&old), s(&new), "--strict"]).code, 1);
 }
+
+/// A figure is not a value, but one that differs, or that one side lacks, is listed and
+/// counts as a change for `--strict`: a report that lost its errors.svg is not "nothing".
+#[test]
+fn a_figure_that_differs_or_is_gone_is_listed_and_fails_only_strict() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = report_copy(dir.path(), "your-model", "old", |_| {});
+    let new = report_copy(dir.path(), "your-model", "new", |_| {});
+    for f in ["errors.svg", "phase.svg"] {
+        std::fs::copy(committed("your-model").join(f), old.join(f)).unwrap();
+    }
+    // NEW: errors.svg with one byte more, phase.svg gone.
+    let mut bytes = std::fs::read(committed("your-model").join("errors.svg")).unwrap();
+    bytes.extend_from_slice(b"<!-- x -->\n");
+    std::fs::write(new.join("errors.svg"), bytes).unwrap();
+    let (d, code) = diff_json(&old, &new, &[]);
+    assert_eq!(code, 0, "figures alone are no regression");
+    let figures: Vec<&str> = d["docs"][0]["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| str_of(f, "name"))
+        .collect();
+    assert_eq!(figures, ["errors.svg", "phase.svg"]);
+    assert_eq!(count(&d, "unchanged"), count(&d, "values"));
+    let (_, strict) = diff_json(&old, &new, &["--strict"]);
+    assert_eq!(strict, 1);
+    let text = exec(&["diff", s(&old), s(&new)]);
+    assert!(
+        text.stdout
+            .contains("Figures that differ: errors.svg, phase.svg"),
+        "{}",
+        text.stdout
+    );
+}
