@@ -27,8 +27,11 @@ pub(super) fn check_command(
         super::diff::check_junit(path, &folders, &files)?;
     }
     // The baseline is read, and refused if it is not one, before any work.
+    if let Some((_, tolerance, _)) = baseline {
+        solidpend::diff::check_tolerance(tolerance)?;
+    }
     let base = baseline
-        .map(|(dir, _, _)| super::diff::load_baseline(dir))
+        .map(|(dir, _, _)| solidpend::diff::load(dir, "--baseline"))
         .transpose()?;
     let scenarios = load_all(paths)?;
     if let (Some(side), Some((dir, _, _))) = (&base, baseline) {

@@ -141,16 +141,7 @@ pub(super) fn check_junit(path: &Path, folders: &[&Path], files: &[&Path]) -> Re
 
 pub(super) fn diff_command(old: &Path, new: &Path, o: &Options) -> Result<(), CliError> {
     // Every refusal before anything is read or written.
-    if !(o.tolerance.is_finite() && o.tolerance >= 0.0) {
-        return Err(InputError::Argument {
-            message: format!(
-                "--tolerance {}: a relative change, a finite number >= 0 (default {:e})",
-                o.tolerance,
-                diff::DEFAULT_TOLERANCE
-            ),
-        }
-        .into());
-    }
+    diff::check_tolerance(o.tolerance)?;
     if let Some(out) = o.out {
         if let Some(root) = inside_any(out, &[old, new]) {
             return Err(InputError::Argument {
@@ -225,11 +216,6 @@ fn json_bytes(d: &Diff) -> Vec<u8> {
     let mut bytes = serde_json::to_vec_pretty(&render::diff::json(d)).expect("the diff serializes");
     bytes.push(b'\n');
     bytes
-}
-
-/// The baseline `check --baseline DIR` diffs against, read before any work.
-pub(super) fn load_baseline(dir: &Path) -> Result<Side, CliError> {
-    Ok(diff::load(dir, "--baseline")?)
 }
 
 /// `check --baseline DIR` must have something to compare: DIR holds scenario reports, and

@@ -15,6 +15,7 @@ use serde_json::Value;
 
 use super::{Build, FigurePair};
 use crate::error::InputError;
+use crate::output::read_input as read_regular;
 
 /// How deep below a folder documents are searched for: `reports/` holds `mujoco/<name>/` and
 /// `sweeps/<name>/`, two levels; one more for a folder of such folders.
@@ -122,37 +123,6 @@ impl Side {
             docs,
         }
     }
-}
-
-/// A regular file's bytes, `None` when nothing is there. A FIFO, a device or a folder at the
-/// name is refused without blocking: opened with `O_NONBLOCK`, checked by `fstat` before a
-/// byte is read.
-fn read_regular(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
-    use std::io::Read as _;
-    use std::os::unix::fs::OpenOptionsExt as _;
-    let file = match fs::OpenOptions::new()
-        .read(true)
-        .custom_flags(libc::O_NONBLOCK | libc::O_CLOEXEC)
-        .open(path)
-    {
-        Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(refuse(path, format!("cannot read it: {e}"))),
-    };
-    let meta = file
-        .metadata()
-        .map_err(|e| refuse(path, format!("cannot read it: {e}")))?;
-    if !meta.is_file() {
-        return Err(refuse(
-            path,
-            "is not a regular file (a FIFO, a device or a folder), so not a report's file",
-        ));
-    }
-    let mut bytes = Vec::new();
-    let mut file = file;
-    file.read_to_end(&mut bytes)
-        .map_err(|e| refuse(path, format!("cannot read it: {e}")))?;
-    Ok(Some(bytes))
 }
 
 fn refuse(path: &Path, problem: impl Into<String>) -> InputError {

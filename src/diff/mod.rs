@@ -60,15 +60,6 @@ pub enum Class {
 }
 
 impl Class {
-    pub const ALL: [Class; 6] = [
-        Class::Unchanged,
-        Class::Improved,
-        Class::Regressed,
-        Class::Changed,
-        Class::New,
-        Class::Gone,
-    ];
-
     pub fn as_str(self) -> &'static str {
         match self {
             Class::Unchanged => "unchanged",
@@ -181,13 +172,18 @@ pub struct Counts {
 
 impl Counts {
     pub fn get(&self, c: Class) -> usize {
+        let mut copy = *self;
+        *copy.slot(c)
+    }
+
+    fn slot(&mut self, c: Class) -> &mut usize {
         match c {
-            Class::Unchanged => self.unchanged,
-            Class::Improved => self.improved,
-            Class::Regressed => self.regressed,
-            Class::Changed => self.changed,
-            Class::New => self.new,
-            Class::Gone => self.gone,
+            Class::Unchanged => &mut self.unchanged,
+            Class::Improved => &mut self.improved,
+            Class::Regressed => &mut self.regressed,
+            Class::Changed => &mut self.changed,
+            Class::New => &mut self.new,
+            Class::Gone => &mut self.gone,
         }
     }
 }
@@ -203,14 +199,7 @@ impl Diff {
         let mut c = Counts::default();
         for (_, e) in self.entries() {
             c.values += 1;
-            match e.class {
-                Class::Unchanged => c.unchanged += 1,
-                Class::Improved => c.improved += 1,
-                Class::Regressed => c.regressed += 1,
-                Class::Changed => c.changed += 1,
-                Class::New => c.new += 1,
-                Class::Gone => c.gone += 1,
-            }
+            *c.slot(e.class) += 1;
         }
         c
     }
@@ -240,16 +229,23 @@ impl Diff {
     }
 }
 
+/// `--tolerance REL` is a relative change: finite and >= 0. The commands call this before
+/// any work; [`compare`] calls it too, for the library's callers.
+pub fn check_tolerance(tolerance: f64) -> Result<(), InputError> {
+    if tolerance.is_finite() && tolerance >= 0.0 {
+        return Ok(());
+    }
+    Err(InputError::Argument {
+        message: format!(
+            "--tolerance {tolerance}: a relative change, a finite number >= 0 (default \
+             {DEFAULT_TOLERANCE:e})"
+        ),
+    })
+}
+
 /// Compares two loaded sides. Refused (exit 2) when their kinds cannot be paired.
 pub fn compare(old: &Side, new: &Side, tolerance: f64) -> Result<Diff, InputError> {
-    if !(tolerance.is_finite() && tolerance >= 0.0) {
-        return Err(InputError::Argument {
-            message: format!(
-                "--tolerance {tolerance}: a relative change, a finite number >= 0 \
-                 (default {DEFAULT_TOLERANCE})"
-            ),
-        });
-    }
+    check_tolerance(tolerance)?;
     let pairs = load::pair(old, new)?;
     let docs = pairs
         .into_iter()

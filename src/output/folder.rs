@@ -253,7 +253,15 @@ pub fn check_files(folder: &Path, files: &[&str]) -> Result<(), InputError> {
 /// A regular file's bytes, or `None` when nothing is there. Anything else (a FIFO, a device,
 /// a folder) is refused without blocking ([`open_regular`]).
 pub fn read_regular(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
-    let Some(mut file) = open_regular(path)? else {
+    read_regular_or(path, OUTPUT_HINT)
+}
+
+/// What a refusal of a file in an output folder tells the user to do.
+const OUTPUT_HINT: &str = "move it aside or use another --out";
+
+/// [`read_regular`], the refusal ending in `hint` (what the user is to do about it).
+pub fn read_regular_or(path: &Path, hint: &str) -> Result<Option<Vec<u8>>, InputError> {
+    let Some(mut file) = open_regular_or(path, hint)? else {
         return Ok(None);
     };
     let mut bytes = Vec::new();
@@ -269,6 +277,11 @@ pub fn read_regular(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
 /// a device, a folder) is refused without blocking: the file is opened with `O_NONBLOCK` and
 /// checked with `fstat` before a byte is read.
 pub fn open_regular(path: &Path) -> Result<Option<fs::File>, InputError> {
+    open_regular_or(path, OUTPUT_HINT)
+}
+
+/// [`open_regular`], the refusal ending in `hint`.
+fn open_regular_or(path: &Path, hint: &str) -> Result<Option<fs::File>, InputError> {
     let read_error = |source| InputError::Read {
         file: path.display().to_string(),
         source,
@@ -286,9 +299,7 @@ pub fn open_regular(path: &Path) -> Result<Option<fs::File>, InputError> {
     if !meta.is_file() {
         return Err(refuse(
             path,
-            "is not a regular file (a folder, FIFO or device); move it aside or use another \
-             --out"
-                .into(),
+            format!("is not a regular file (a folder, FIFO or device); {hint}"),
         ));
     }
     Ok(Some(file))

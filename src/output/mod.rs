@@ -91,6 +91,12 @@ pub fn read_if_exists(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
     folder::read_regular(path)
 }
 
+/// [`read_if_exists`] for a command's input (`diff`'s reports): the same refusal of a FIFO,
+/// a device or a folder, without blocking, with no advice about `--out`.
+pub fn read_input(path: &Path) -> Result<Option<Vec<u8>>, InputError> {
+    folder::read_regular_or(path, "so not a report's file")
+}
+
 /// The regular file `path` opened for reading (to stream it), or `None` when nothing is
 /// there; refused as [`read_if_exists`] refuses.
 pub fn open_if_exists(path: &Path) -> Result<Option<fs::File>, InputError> {

@@ -15,16 +15,16 @@ use serde_json::Value;
 
 use crate::folders::solidpend;
 
-fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// The committed report (or ledger, or folder of them) `rel` under `reports/`.
-fn committed(rel: &str) -> PathBuf {
+pub(crate) fn committed(rel: &str) -> PathBuf {
     root().join("reports").join(rel)
 }
 
-fn s(p: &Path) -> &str {
+pub(crate) fn s(p: &Path) -> &str {
     p.to_str().expect("temporary paths are UTF-8")
 }
 
@@ -57,10 +57,10 @@ fn copy_dir(from: &Path, to: &Path) {
 }
 
 /// What one command did.
-struct Ran {
-    code: i32,
-    stdout: String,
-    stderr: String,
+pub(crate) struct Ran {
+    pub(crate) code: i32,
+    pub(crate) stdout: String,
+    pub(crate) stderr: String,
 }
 
 fn exec(args: &[&str]) -> Ran {
@@ -109,7 +109,7 @@ fn diff_json(old: &Path, new: &Path, extra: &[&str]) -> (Value, i32) {
 }
 
 /// Every compared value of every document.
-fn entries(d: &Value) -> Vec<&Value> {
+pub(crate) fn entries(d: &Value) -> Vec<&Value> {
     d["docs"]
         .as_array()
         .unwrap()
@@ -118,30 +118,30 @@ fn entries(d: &Value) -> Vec<&Value> {
         .collect()
 }
 
-fn str_of<'a>(e: &'a Value, key: &str) -> &'a str {
+pub(crate) fn str_of<'a>(e: &'a Value, key: &str) -> &'a str {
     e[key]
         .as_str()
         .unwrap_or_else(|| panic!("no string {key}: {e}"))
 }
 
-fn class(e: &Value) -> &str {
+pub(crate) fn class(e: &Value) -> &str {
     str_of(e, "class")
 }
 
-fn subject(e: &Value) -> &str {
+pub(crate) fn subject(e: &Value) -> &str {
     str_of(e, "subject")
 }
 
-fn what(e: &Value) -> &str {
+pub(crate) fn what(e: &Value) -> &str {
     str_of(e, "what")
 }
 
-fn moved(e: &Value) -> bool {
+pub(crate) fn moved(e: &Value) -> bool {
     class(e) != "unchanged"
 }
 
 /// The one entry of `subject` measuring `what`.
-fn entry<'a>(d: &'a Value, subject_: &str, what_: &str) -> &'a Value {
+pub(crate) fn entry<'a>(d: &'a Value, subject_: &str, what_: &str) -> &'a Value {
     let found: Vec<&Value> = entries(d)
         .into_iter()
         .filter(|e| subject(e) == subject_ && what(e) == what_)
@@ -155,12 +155,12 @@ fn code_from_entries(d: &Value) -> i32 {
     i32::from(entries(d).iter().any(|e| class(e) == "regressed"))
 }
 
-fn count(d: &Value, key: &str) -> u64 {
+pub(crate) fn count(d: &Value, key: &str) -> u64 {
     d["counts"][key].as_u64().unwrap()
 }
 
 /// The one document's content changes as (key, old, new).
-fn content(d: &Value) -> Vec<(String, String, String)> {
+pub(crate) fn content(d: &Value) -> Vec<(String, String, String)> {
     let docs = d["docs"].as_array().unwrap();
     assert_eq!(docs.len(), 1, "one document: {docs:?}");
     docs[0]["content"]
@@ -177,19 +177,19 @@ fn content(d: &Value) -> Vec<(String, String, String)> {
         .collect()
 }
 
-fn num(v: &Value) -> f64 {
+pub(crate) fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
 
 /// Reads `path` as JSON, lets `edit` change it, writes it back.
-fn edit_json(path: &Path, edit: impl FnOnce(&mut Value)) {
+pub(crate) fn edit_json(path: &Path, edit: impl FnOnce(&mut Value)) {
     let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     edit(&mut v);
     std::fs::write(path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
 }
 
 /// The solver `id` of a summary.json's value.
-fn solver_mut<'a>(summary: &'a mut Value, id: &str) -> &'a mut Value {
+pub(crate) fn solver_mut<'a>(summary: &'a mut Value, id: &str) -> &'a mut Value {
     summary["solvers"]
         .as_array_mut()
         .unwrap()

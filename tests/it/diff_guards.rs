@@ -14,27 +14,11 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
+use crate::diff::{
+    Ran, class, committed, content, count, edit_json, entries, entry, moved, num, root, s,
+    solver_mut, str_of, subject, what,
+};
 use crate::folders::{names_in, solidpend};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The committed report (or folder of them) `rel` under `reports/`.
-fn committed(rel: &str) -> PathBuf {
-    root().join("reports").join(rel)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("temporary paths are UTF-8")
-}
-
-/// What one command did.
-struct Ran {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
 
 /// A bound on a hang, not a speed test: every command here reads a few files (milliseconds).
 const HANG: Duration = Duration::from_secs(30);
@@ -83,94 +67,9 @@ fn diff_json(old: &Path, new: &Path, extra: &[&str]) -> (Value, i32) {
     (v, r.code)
 }
 
-/// Every compared value of every document.
-fn entries(d: &Value) -> Vec<&Value> {
-    d["docs"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|doc| doc["entries"].as_array().unwrap())
-        .collect()
-}
-
-fn str_of<'a>(e: &'a Value, key: &str) -> &'a str {
-    e[key]
-        .as_str()
-        .unwrap_or_else(|| panic!("no string {key}: {e}"))
-}
-
-fn class(e: &Value) -> &str {
-    str_of(e, "class")
-}
-
-fn subject(e: &Value) -> &str {
-    str_of(e, "subject")
-}
-
-fn what(e: &Value) -> &str {
-    str_of(e, "what")
-}
-
-fn moved(e: &Value) -> bool {
-    class(e) != "unchanged"
-}
-
 /// The values that are not unchanged.
 fn moved_entries(d: &Value) -> Vec<&Value> {
     entries(d).into_iter().filter(|e| moved(e)).collect()
-}
-
-/// The one entry of `subject` measuring `what`.
-fn entry<'a>(d: &'a Value, subject_: &str, what_: &str) -> &'a Value {
-    let found: Vec<&Value> = entries(d)
-        .into_iter()
-        .filter(|e| subject(e) == subject_ && what(e) == what_)
-        .collect();
-    assert_eq!(found.len(), 1, "{subject_} / {what_}: {found:?}");
-    found[0]
-}
-
-fn count(d: &Value, key: &str) -> u64 {
-    d["counts"][key].as_u64().unwrap()
-}
-
-/// The one document's content changes as (key, old, new).
-fn content(d: &Value) -> Vec<(String, String, String)> {
-    let docs = d["docs"].as_array().unwrap();
-    assert_eq!(docs.len(), 1, "one document: {docs:?}");
-    docs[0]["content"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| {
-            (
-                str_of(c, "key").to_string(),
-                str_of(c, "old").to_string(),
-                str_of(c, "new").to_string(),
-            )
-        })
-        .collect()
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-/// Reads `path` as JSON, lets `edit` change it, writes it back.
-fn edit_json(path: &Path, edit: impl FnOnce(&mut Value)) {
-    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    edit(&mut v);
-    std::fs::write(path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
-}
-
-/// The solver `id` of a summary.json's value.
-fn solver_mut<'a>(summary: &'a mut Value, id: &str) -> &'a mut Value {
-    summary["solvers"]
-        .as_array_mut()
-        .unwrap()
-        .iter_mut()
-        .find(|v| v["id"] == id)
-        .unwrap_or_else(|| panic!("no solver {id}"))
 }
 
 /// The committed scenario report `rel` copied as `dir/<tag>/<its folder name>`: summary.json,
