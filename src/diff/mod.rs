@@ -10,6 +10,7 @@
 //!
 //! The renderers (`render::diff`) only format a [`Diff`].
 
+mod classify;
 mod content;
 mod items;
 mod load;
@@ -291,7 +292,7 @@ fn compare_docs(
     let any = old.or(new).expect("a pair has a side");
     let old_items = old.map(unique_items).transpose()?.unwrap_or_default();
     let new_items = new.map(unique_items).transpose()?.unwrap_or_default();
-    let entries = items::join(&old_items, &new_items, tolerance);
+    let entries = classify::join(&old_items, &new_items, tolerance);
     let content = match (old, new) {
         (Some(o), Some(n)) => content::changes(o, n),
         _ => Vec::new(),
