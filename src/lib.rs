@@ -22,6 +22,7 @@ pub mod diff;
 pub mod error;
 pub mod formula;
 pub mod import;
+pub mod interrupt;
 pub mod model;
 pub mod output;
 pub mod periodic;

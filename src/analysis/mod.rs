@@ -19,7 +19,7 @@ pub mod warnings;
 
 use serde::Serialize;
 
-use crate::error::SolveError;
+use crate::error::{InputError, SolveError};
 use crate::model::State;
 use crate::periodic::PeriodicOrbit;
 use crate::scenario::Scenario;
@@ -407,4 +407,50 @@ pub fn execute(
         yardstick,
         engines,
     })
+}
+
+/// How many workers `--jobs` may ask for, per core of this machine. The workers run solvers,
+/// which are CPU-bound: past the cores, more workers only hold more solver runs (each with
+/// its trajectory) in memory at once, and `--jobs 18446744073709551615` spawned threads until
+/// the machine stalled. Four per core leaves room for oversubscribing on purpose.
+pub const JOBS_PER_CORE: usize = 4;
+
+/// The worker pool of `--jobs N` (default: the machine's cores). N = 0 and N above
+/// [`JOBS_PER_CORE`] x the cores are refused, and so is a pool that cannot be started (a
+/// thread or memory limit): a refusal naming `flag` (`--jobs`, or the binding's `jobs`), before any work.
+pub fn pool(jobs: Option<usize>, flag: &str) -> Result<rayon::ThreadPool, InputError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let refuse = |message: String| Err(InputError::Argument { message });
+    let cap = cores.saturating_mul(JOBS_PER_CORE);
+    let n = match jobs {
+        Some(0) => return refuse(format!("{flag} 0: at least one worker is needed")),
+        Some(n) if n > cap => {
+            return refuse(format!(
+                "{flag} {n}: at most {cap} workers ({JOBS_PER_CORE} x this machine's {cores} \
+                 cores): the solvers are CPU-bound, so more workers only hold more runs in \
+                 memory at once"
+            ));
+        }
+        Some(n) => n,
+        None => cores,
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .or_else(|e| refuse(pool_failure(n, flag, jobs.is_some(), &e)))
+}
+
+/// Why a pool of `n` workers did not start, as a refusal naming `--jobs` (given or not: the
+/// default is the machine's cores) and the way out.
+fn pool_failure(n: usize, flag: &str, given: bool, e: &rayon::ThreadPoolBuildError) -> String {
+    format!(
+        "{flag} {n}{}: cannot start {n} worker thread(s): {e}; a limit on threads or memory \
+         (ulimit -u, ulimit -v, a container's) is in the way: give a smaller {flag} or raise \
+         the limit",
+        if given {
+            ""
+        } else {
+            " (the default, this machine's cores)"
+        }
+    )
 }

@@ -3,8 +3,6 @@
 
 use std::fmt::Write as _;
 
-use serde_json::json;
-
 use solidpend::analysis::warnings;
 use solidpend::scenario::{Initial, Scenario};
 
@@ -15,13 +13,7 @@ pub(super) fn explain(sc: &Scenario, format: Format) -> String {
     let p = &sc.params;
     let warnings = warnings::scenario_warnings(sc);
     if format == Format::Json {
-        let v = json!({
-            "scenario": sc,
-            "groups": gr,
-            "omega_n": gr.omega_n(),
-            "big_omega": gr.big_omega(),
-            "warnings": warnings,
-        });
+        let v = solidpend::render::explain::value(sc);
         return serde_json::to_string_pretty(&v).expect("serializable") + "\n";
     }
     let mut s = String::new();

@@ -314,93 +314,15 @@ pub fn main() -> Result<(), CliError> {
     }
 }
 
-/// How many workers `--jobs` may ask for, per core of this machine. The workers run solvers,
-/// which are CPU-bound: past the cores, more workers only hold more solver runs (each with
-/// its trajectory) in memory at once, and `--jobs 18446744073709551615` spawned threads until
-/// the machine stalled. Four per core leaves room for oversubscribing on purpose.
-pub(crate) const JOBS_PER_CORE: usize = 4;
-
-/// The worker pool of `--jobs N` (default: the machine's cores). N = 0 and N above
-/// [`JOBS_PER_CORE`] x the cores are refused, and so is a pool that cannot be started (a
-/// thread or memory limit): a refusal naming `--jobs`, before any work.
+/// The worker pool of `--jobs N` (the rule and its messages: [`solidpend::analysis::pool`]).
 pub(crate) fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let refuse = |message: String| Err(CliError::Input(InputError::Argument { message }));
-    let cap = cores.saturating_mul(JOBS_PER_CORE);
-    let n = match jobs {
-        Some(0) => return refuse("--jobs 0: at least one worker is needed".into()),
-        Some(n) if n > cap => {
-            return refuse(format!(
-                "--jobs {n}: at most {cap} workers ({JOBS_PER_CORE} x this machine's {cores} \
-                 cores): the solvers are CPU-bound, so more workers only hold more runs in \
-                 memory at once"
-            ));
-        }
-        Some(n) => n,
-        None => cores,
-    };
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .or_else(|e| refuse(pool_failure(n, jobs.is_some(), &e)))
+    Ok(solidpend::analysis::pool(jobs, "--jobs")?)
 }
 
-/// Why a pool of `n` workers did not start, as a refusal naming `--jobs` (given or not: the
-/// default is the machine's cores) and the way out.
-fn pool_failure(n: usize, given: bool, e: &rayon::ThreadPoolBuildError) -> String {
-    format!(
-        "--jobs {n}{}: cannot start {n} worker thread(s): {e}; a limit on threads or memory \
-         (ulimit -u, ulimit -v, a container's) is in the way: give a smaller --jobs or raise \
-         the limit",
-        if given {
-            ""
-        } else {
-            " (the default, this machine's cores)"
-        }
-    )
-}
-
-/// Checks, before any work, that `dir` (an output folder given as `flag`) can be written:
-/// it is a folder we may write into, or the nearest existing folder above it is. Nothing is
-/// left behind.
+/// Checks, before any work, that `dir` (an output folder given as `flag`) can be written
+/// ([`solidpend::output::check_writable`]).
 pub(crate) fn check_writable(dir: &std::path::Path, flag: &str) -> Result<(), InputError> {
-    let refuse = |why: String| InputError::Argument {
-        message: format!("{flag} {}: {why}", dir.display()),
-    };
-    let mut probe = dir.to_path_buf();
-    if probe.as_os_str().is_empty() {
-        probe = PathBuf::from(".");
-    }
-    loop {
-        match std::fs::metadata(&probe) {
-            Ok(m) if m.is_dir() => break,
-            Ok(_) if probe == dir => {
-                return Err(refuse("is a file, not a folder".into()));
-            }
-            Ok(_) => {
-                return Err(refuse(format!(
-                    "{} is a file, so no folder can be made below it",
-                    probe.display()
-                )));
-            }
-            Err(_) => match probe.parent() {
-                Some(p) if !p.as_os_str().is_empty() => probe = p.to_path_buf(),
-                _ => {
-                    probe = PathBuf::from(".");
-                    break;
-                }
-            },
-        }
-    }
-    // A real probe, as root too (for root, access(2) says yes to a read-only filesystem): an
-    // anonymous temporary (O_TMPFILE where the filesystem has it), gone when closed.
-    if let Err(e) = tempfile::tempfile_in(&probe) {
-        return Err(refuse(format!(
-            "{} cannot be written: {e}",
-            probe.display()
-        )));
-    }
-    Ok(())
+    solidpend::output::check_writable(dir, flag)
 }
 
 /// A solver id from the command line; the message lists every id this build knows.

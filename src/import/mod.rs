@@ -178,8 +178,50 @@ pub fn load(
     n_samples: usize,
 ) -> Result<Imported, ImportError> {
     let table = read::read(req)?;
+    place(table, req.shown, req.time, req.omega, grid_times, n_samples)
+}
+
+/// A trajectory held in memory (the Python binding's `compare`), column by column, in the
+/// units of `time` and `angles` as a file's would be ([`Request`]); the rates optional, both or
+/// neither.
+#[derive(Clone, Copy, Debug)]
+pub struct Arrays<'a> {
+    pub time: &'a [f64],
+    pub theta: &'a [f64],
+    pub phi: &'a [f64],
+    pub rates: Option<[&'a [f64]; 2]>,
+}
+
+/// [`load`] for a trajectory in memory: the same checks (finite values, strictly increasing
+/// times, at least 4 of them, covering the run) and the same resampling. `shown` names the
+/// trajectory in messages, which name a value by its column and 0-based index
+/// (`theta[17]`). Its `sha256` is that of the columns' little-endian bytes, in the order time,
+/// theta, phi (then theta_dot, phi_dot), and `bytes` their size: the same arrays give the same
+/// hash.
+pub fn from_arrays(
+    arrays: &Arrays,
+    shown: &str,
+    time: TimeVar,
+    angles: Angles,
+    omega: f64,
+    grid_times: impl Fn(usize) -> f64,
+    n_samples: usize,
+) -> Result<Imported, ImportError> {
+    let table = read::from_arrays(arrays, shown, time, angles, omega)?;
+    place(table, shown, time, omega, grid_times, n_samples)
+}
+
+/// A read table checked against the run's span and put on its grid.
+fn place(
+    table: read::Table,
+    shown: &str,
+    time: TimeVar,
+    omega: f64,
+    grid_times: impl Fn(usize) -> f64,
+    n_samples: usize,
+) -> Result<Imported, ImportError> {
     let err = |line: Option<u64>, column: Option<u64>, message: String| ImportError {
-        file: req.shown.to_string(),
+        file: shown.to_string(),
         line,
         column,
         message,
@@ -202,14 +244,14 @@ pub fn load(
     };
     let tol = (1e-9 * (end - start)).max(1e-12);
     let (first, last) = (table.t[0], table.t[rows - 1]);
-    let when = |t_s: f64| match req.time {
+    let when = |t_s: f64| match time {
         TimeVar::T => format!("t = {t_s} s"),
-        TimeVar::Tau => format!("tau = {} (t = {t_s} s)", t_s * req.omega),
+        TimeVar::Tau => format!("tau = {} (t = {t_s} s)", t_s * omega),
     };
     let needs = format!("the run needs t = {start} s to {end} s (to {:.1e} s)", tol);
     if n_samples > 0 && first > start + tol {
         return Err(err(
-            Some(table.lines.0),
+            table.lines.map(|l| l.0),
             None,
             format!(
                 "the file starts at {}, after the run's start: {needs}",
@@ -219,7 +261,7 @@ pub fn load(
     }
     if n_samples > 0 && last < end - tol {
         return Err(err(
-            Some(table.lines.1),
+            table.lines.map(|l| l.1),
             None,
             format!(
                 "the file ends at {}, before the run's end: {needs}",

@@ -26,8 +26,9 @@ pub(super) struct Table {
     pub rates: Option<[Vec<f64>; 2]>,
     pub sha256: String,
     pub bytes: u64,
-    /// The file lines of the first and the last data row.
-    pub lines: (u64, u64),
+    /// The file lines of the first and the last data row (`None` for arrays, which have no
+    /// lines).
+    pub lines: Option<(u64, u64)>,
 }
 
 /// A reader that hashes and counts every byte passing through it and fails once more than
@@ -367,7 +368,7 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
         rates: rate_cols.map(|_| [Vec::new(), Vec::new()]),
         sha256: String::new(),
         bytes: 0,
-        lines: (0, 0),
+        lines: None,
     };
     let mut prev: Option<(f64, f64, u64)> = None;
     while let Some(line) = next(&mut rdr, &mut rec)? {
@@ -416,10 +417,8 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
             ra.push(value(a)? * rate_mul);
             rb.push(value(b)? * rate_mul);
         }
-        if table.lines.0 == 0 {
-            table.lines.0 = line;
-        }
-        table.lines.1 = line;
+        let first = table.lines.map_or(line, |l| l.0);
+        table.lines = Some((first, line));
     }
     // A vector grown by doubling holds up to twice its length; the last doubling's spare
     // (5% at 10^6 rows) is given back, usually in place.
@@ -433,4 +432,83 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
     table.bytes = source.bytes;
     table.sha256 = digest(source);
     Ok(table)
+}
+
+/// The table of a trajectory in memory ([`super::from_arrays`]): the columns' lengths, every
+/// value and the times checked as a file's rows are, converted the same way, hashed.
+pub(super) fn from_arrays(
+    a: &super::Arrays,
+    shown: &str,
+    time: TimeVar,
+    angles: Angles,
+    omega: f64,
+) -> Result<Table, ImportError> {
+    let err = |message: String| ImportError {
+        file: shown.to_string(),
+        line: None,
+        column: None,
+        message,
+    };
+    let time_name = match time {
+        TimeVar::T => "t",
+        TimeVar::Tau => "tau",
+    };
+    let mut columns: Vec<(&str, &[f64])> =
+        vec![(time_name, a.time), ("theta", a.theta), ("phi", a.phi)];
+    if let Some([td, pd]) = a.rates {
+        columns.extend([("theta_dot", td), ("phi_dot", pd)]);
+    }
+    let n = a.time.len();
+    if let Some((name, c)) = columns.iter().find(|(_, c)| c.len() != n) {
+        return Err(err(format!(
+            "`{name}` has {} values but `{time_name}` has {n}: every column needs one value a \
+             sample",
+            c.len()
+        )));
+    }
+    let angle = match angles {
+        Angles::Rad => 1.0,
+        Angles::Deg => std::f64::consts::PI / 180.0,
+    };
+    let (time_div, rate_mul) = match time {
+        TimeVar::T => (1.0, angle),
+        TimeVar::Tau => (omega, angle * omega),
+    };
+    if !(time_div.is_finite() && time_div > 0.0) {
+        return Err(err(format!("w = {omega} rad/s cannot turn tau into t")));
+    }
+    let mut hasher = Sha256::new();
+    for (name, c) in &columns {
+        if let Some(k) = c.iter().position(|v| !v.is_finite()) {
+            return Err(err(format!(
+                "`{name}[{k}]` = {} is not a finite number",
+                c[k]
+            )));
+        }
+        for v in c.iter() {
+            hasher.update(v.to_le_bytes());
+        }
+    }
+    let t: Vec<f64> = a.time.iter().map(|v| v / time_div).collect();
+    if let Some(k) = (1..n).find(|&k| t[k] <= t[k - 1]) {
+        return Err(err(format!(
+            "`{time_name}[{k}]` = {} does not follow `{time_name}[{}]` = {}: times must \
+             increase strictly",
+            a.time[k],
+            k - 1,
+            a.time[k - 1]
+        )));
+    }
+    let scaled = |c: &[f64], by: f64| c.iter().map(|v| v * by).collect::<Vec<f64>>();
+    Ok(Table {
+        t,
+        theta: scaled(a.theta, angle),
+        phi: scaled(a.phi, angle),
+        rates: a
+            .rates
+            .map(|[td, pd]| [scaled(td, rate_mul), scaled(pd, rate_mul)]),
+        sha256: format!("{:x}", hasher.finalize()),
+        bytes: 8 * (n * columns.len()) as u64,
+        lines: None,
+    })
 }

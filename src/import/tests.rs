@@ -579,3 +579,103 @@ fn a_file_through_load_is_interpolated_within_its_estimate() {
         assert!(!r.estimate_method.is_empty());
     }
 }
+
+/// Arrays from memory go through the same checks and resampling as a file of the same
+/// numbers: the file's parser is the independent path (every number written in Rust's
+/// shortest round-trip form, so both hold the same f64s).
+#[test]
+fn arrays_and_a_file_of_the_same_numbers_import_alike() {
+    let n = 40;
+    let t: Vec<f64> = (0..n).map(|k| 0.37 * k as f64 / 3.0).collect();
+    let theta: Vec<f64> = t.iter().map(|t| (1.3 * t).sin()).collect();
+    let phi: Vec<f64> = t.iter().map(|t| 0.2 * (0.7 * t).cos()).collect();
+    let td: Vec<f64> = t.iter().map(|t| 1.3 * (1.3 * t).cos()).collect();
+    let pd: Vec<f64> = t.iter().map(|t| -0.14 * (0.7 * t).sin()).collect();
+    let grid = |k: usize| 0.1 * k as f64;
+    let samples = 40;
+    for (time, angles, rates) in [
+        (TimeVar::T, Angles::Rad, false),
+        (TimeVar::T, Angles::Rad, true),
+        (TimeVar::Tau, Angles::Deg, true),
+    ] {
+        let omega = 2.0;
+        let head = match time {
+            TimeVar::T => "t",
+            TimeVar::Tau => "tau",
+        };
+        let mut text = format!(
+            "{head},theta,phi{}\n",
+            if rates { ",theta_dot,phi_dot" } else { "" }
+        );
+        for k in 0..n {
+            text += &format!("{:?},{:?},{:?}", t[k], theta[k], phi[k]);
+            if rates {
+                text += &format!(",{:?},{:?}", td[k], pd[k]);
+            }
+            text += "\n";
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.csv");
+        std::fs::write(&path, &text).unwrap();
+        // In tau, the file's times are w t: the grid must be inside w t's span.
+        let scale = if time == TimeVar::Tau {
+            1.0 / omega
+        } else {
+            1.0
+        };
+        let on = |k: usize| grid(k) * scale;
+        let file = load(&request(&path, time, angles, omega), on, samples).unwrap();
+        let arrays = Arrays {
+            time: &t,
+            theta: &theta,
+            phi: &phi,
+            rates: rates.then_some([td.as_slice(), pd.as_slice()]),
+        };
+        let got = from_arrays(&arrays, "<arrays>", time, angles, omega, on, samples).unwrap();
+        assert_eq!(got.states, file.states, "{time:?} {angles:?} {rates}");
+        assert_eq!(got.estimate, file.estimate);
+        assert_eq!(got.method, file.method);
+        assert_eq!((got.rows, got.rates_given), (file.rows, file.rates_given));
+        assert_eq!(got.bytes, 8 * n as u64 * if rates { 5 } else { 3 });
+        assert_eq!(got.sha256.len(), 64);
+    }
+}
+
+#[test]
+fn arrays_are_refused_naming_the_column_and_index() {
+    let t = [0.0, 1.0, 2.0, 3.0];
+    let ok = [0.0, 1.0, 4.0, 9.0];
+    let refuse = |time: &[f64], theta: &[f64], rates: Option<[&[f64]; 2]>| {
+        let a = Arrays {
+            time,
+            theta,
+            phi: &ok[..theta.len()],
+            rates,
+        };
+        from_arrays(
+            &a,
+            "<arrays>",
+            TimeVar::T,
+            Angles::Rad,
+            1.0,
+            |k| k as f64,
+            4,
+        )
+        .expect_err("refused")
+        .message
+    };
+    assert_eq!(
+        refuse(&[0.0, 1.0, 1.0, 3.0], &ok, None),
+        "`t[2]` = 1 does not follow `t[1]` = 1: times must increase strictly"
+    );
+    assert_eq!(
+        refuse(&t, &[0.0, f64::INFINITY, 4.0, 9.0], None),
+        "`theta[1]` = inf is not a finite number"
+    );
+    assert_eq!(
+        refuse(&t, &ok[..3], None),
+        "`theta` has 3 values but `t` has 4: every column needs one value a sample"
+    );
+    assert!(refuse(&t[..3], &ok[..3], Some([&ok[..3], &ok[..3]])).contains("3 data rows"));
+    assert!(refuse(&[0.0, 1.0, 2.0, 2.5], &ok, None).contains("before the run's end"));
+}

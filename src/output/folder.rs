@@ -317,3 +317,46 @@ pub(super) fn parent_of(path: &Path) -> PathBuf {
         None => PathBuf::from("."),
     }
 }
+
+/// Checks, before any work, that `dir` (an output folder given as `flag`) can be written:
+/// it is a folder we may write into, or the nearest existing folder above it is. Nothing is
+/// left behind.
+pub fn check_writable(dir: &std::path::Path, flag: &str) -> Result<(), InputError> {
+    let refuse = |why: String| InputError::Argument {
+        message: format!("{flag} {}: {why}", dir.display()),
+    };
+    let mut probe = dir.to_path_buf();
+    if probe.as_os_str().is_empty() {
+        probe = PathBuf::from(".");
+    }
+    loop {
+        match std::fs::metadata(&probe) {
+            Ok(m) if m.is_dir() => break,
+            Ok(_) if probe == dir => {
+                return Err(refuse("is a file, not a folder".into()));
+            }
+            Ok(_) => {
+                return Err(refuse(format!(
+                    "{} is a file, so no folder can be made below it",
+                    probe.display()
+                )));
+            }
+            Err(_) => match probe.parent() {
+                Some(p) if !p.as_os_str().is_empty() => probe = p.to_path_buf(),
+                _ => {
+                    probe = PathBuf::from(".");
+                    break;
+                }
+            },
+        }
+    }
+    // A real probe, as root too (for root, access(2) says yes to a read-only filesystem): an
+    // anonymous temporary (O_TMPFILE where the filesystem has it), gone when closed.
+    if let Err(e) = tempfile::tempfile_in(&probe) {
+        return Err(refuse(format!(
+            "{} cannot be written: {e}",
+            probe.display()
+        )));
+    }
+    Ok(())
+}

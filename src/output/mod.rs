@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{InputError, OutputError};
 
 pub use cleanup::on_signals;
-pub use folder::{Kind, MARKER, NAME_MAX, check_files, check_folder, check_names};
+pub use folder::{Kind, MARKER, NAME_MAX, check_files, check_folder, check_names, check_writable};
 pub use lock::{JournalLock, clean_stale};
 pub use staging::{
     Staging, create_file_once, ensure_folder, write_file, write_file_with, write_scenario,

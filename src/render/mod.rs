@@ -10,6 +10,7 @@ pub mod console;
 pub mod convergence;
 pub mod csv;
 pub mod diff;
+pub mod explain;
 pub mod index;
 pub mod junit;
 pub mod report;

@@ -224,25 +224,14 @@ pub(super) fn imports(
                 message: e.message,
             }
         })?;
-        out.push(SolverSpec::Imported(Arc::new(ImportSpec {
-            id: SolverId::imported(n),
-            file: r.csv.clone(),
-            sha256: got.sha256,
-            bytes: got.bytes,
-            rows: got.rows,
-            time: time.to_string(),
-            angles: angles.to_string(),
+        out.push(import_spec(
+            n,
+            r.csv.clone(),
+            time.to_string(),
+            angles.to_string(),
             columns,
-            rates_given: got.rates_given,
-            interpolation: match got.method {
-                import::Method::Exact => Interpolation::Exact,
-                import::Method::Hermite => Interpolation::Hermite,
-                import::Method::Spline => Interpolation::Spline,
-            },
-            estimate: got.estimate,
-            estimate_method: got.estimate_method.to_string(),
-            states: Arc::new(got.states),
-        })));
+            got,
+        ));
     }
     Ok(out)
 }
@@ -258,4 +247,113 @@ fn resolve(file: &str, csv: &str) -> PathBuf {
         Some(dir) => dir.join(csv),
         None => csv.to_path_buf(),
     }
+}
+
+impl super::Scenario {
+    /// Adds a trajectory held in memory as the imported solver `imported-<name>`, exactly as
+    /// `[solvers.imported.<name>]` adds a file's (the Python binding's `compare`): the same
+    /// name rules, the same checks and the same resampling onto the scenario's grid
+    /// ([`import::from_arrays`]). `key` names the trajectory in messages
+    /// (`trajectories["mine"]`); the spec's `file` is `shown`, the arrays' description.
+    pub fn with_arrays(
+        mut self,
+        name: &str,
+        key: &str,
+        shown: &str,
+        arrays: &import::Arrays,
+        time: import::TimeVar,
+        angles: import::Angles,
+    ) -> Result<super::Scenario, InputError> {
+        let file = self.source.clone();
+        let c = Check { file: &file };
+        if !valid_user_name(name) {
+            return Err(c.invalid(
+                key,
+                format!("{name:?}"),
+                format!(
+                    "a name must be 1 to {MAX_USER_NAME} ASCII letters, digits, `-` or `_` (it \
+                     makes the id `imported-<name>` and file names)"
+                ),
+            ));
+        }
+        if let Some(other) = self
+            .solvers
+            .iter()
+            .filter_map(|s| match s {
+                SolverSpec::Imported(i) => i.id.user_name(),
+                _ => None,
+            })
+            .find(|o| o.eq_ignore_ascii_case(name))
+        {
+            return Err(c.invalid(
+                key,
+                format!("{name:?}"),
+                format!(
+                    "the scenario already imports {other:?} (`[solvers.imported.{other}]`): \
+                     names that differ only in case would write colliding files; rename one"
+                ),
+            ));
+        }
+        let grid = self.time;
+        let got = import::from_arrays(
+            arrays,
+            shown,
+            time,
+            angles,
+            self.params.omega,
+            |k| grid.time(k),
+            grid.n_samples(),
+        )
+        .map_err(|e| c.invalid(key, shown, e.message))?;
+        let time_name = match time {
+            import::TimeVar::T => "t",
+            import::TimeVar::Tau => "tau",
+        };
+        let angles_name = match angles {
+            import::Angles::Rad => "rad",
+            import::Angles::Deg => "deg",
+        };
+        let columns = [time_name, "theta", "phi", "theta_dot", "phi_dot"].map(String::from);
+        self.solvers.push(import_spec(
+            name,
+            shown.to_string(),
+            time_name.to_string(),
+            angles_name.to_string(),
+            columns,
+            got,
+        ));
+        // In registry order, as validation leaves them.
+        self.solvers.sort_by_key(|s| s.id());
+        Ok(self)
+    }
+}
+
+/// The solver `imported-<name>` of a trajectory `got` put on the grid, as read from `file`.
+fn import_spec(
+    name: &str,
+    file: String,
+    time: String,
+    angles: String,
+    columns: [String; 5],
+    got: import::Imported,
+) -> SolverSpec {
+    SolverSpec::Imported(Arc::new(ImportSpec {
+        id: SolverId::imported(name),
+        file,
+        sha256: got.sha256,
+        bytes: got.bytes,
+        rows: got.rows,
+        time,
+        angles,
+        columns,
+        rates_given: got.rates_given,
+        interpolation: match got.method {
+            import::Method::Exact => Interpolation::Exact,
+            import::Method::Hermite => Interpolation::Hermite,
+            import::Method::Spline => Interpolation::Spline,
+        },
+        estimate: got.estimate,
+        estimate_method: got.estimate_method.to_string(),
+        states: Arc::new(got.states),
+    }))
 }

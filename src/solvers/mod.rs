@@ -178,9 +178,22 @@ pub fn stream(
     out: &mut dyn Samples,
 ) -> Result<Cost, SolveError> {
     let start = Instant::now();
-    let mut cost = build(spec).solve(problem, out)?;
+    let mut out = Interruptible(out);
+    let mut cost = build(spec).solve(problem, &mut out)?;
     cost.wall_s = start.elapsed().as_secs_f64();
     Ok(cost)
+}
+
+/// A sink that checks for an interruption ([`crate::interrupt`]) before passing each sample
+/// on: every solver's samples pass through one, so a run stops within a sample.
+struct Interruptible<'a>(&'a mut dyn Samples);
+
+impl Samples for Interruptible<'_> {
+    #[inline]
+    fn push(&mut self, sample: &Sample) {
+        crate::interrupt::check();
+        self.0.push(sample);
+    }
 }
 
 /// Builds and runs one solver, timing it, and keeps every sample.

@@ -366,6 +366,7 @@ fn message_of(message: &str, point: &Point) -> String {
 pub fn run(plan: &Plan, indices: &[usize], stop: &AtomicBool, done: &(dyn Fn(Outcome) + Sync)) {
     indices.par_iter().with_max_len(1).for_each(|&i| {
         if !stop.load(Ordering::Relaxed) {
+            crate::interrupt::check();
             done(evaluate(&plan.sweep, &plan.point(i)));
         }
     });

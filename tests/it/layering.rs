@@ -14,7 +14,11 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("spec", &["model"]),
     ("series", &["model", "spec"]),
     ("import", &[]),
-    ("solvers", &["error", "model", "spec", "series", "formula"]),
+    ("interrupt", &[]),
+    (
+        "solvers",
+        &["error", "model", "spec", "series", "formula", "interrupt"],
+    ),
     (
         "scenario",
         &["error", "model", "spec", "series", "formula", "import"],
@@ -30,7 +34,17 @@ const LAYERS: &[(&str, &[&str])] = &[
         "convergence",
         &["error", "model", "spec", "solvers", "analysis"],
     ),
-    ("sweep", &["error", "model", "spec", "scenario", "analysis"]),
+    (
+        "sweep",
+        &[
+            "error",
+            "model",
+            "spec",
+            "scenario",
+            "analysis",
+            "interrupt",
+        ],
+    ),
     (
         "claims",
         &[
