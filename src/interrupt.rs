@@ -36,7 +36,9 @@ pub fn requested() -> bool {
 }
 
 /// Unwinds with [`Interrupted`] if an interruption is pending: one relaxed atomic load
-/// otherwise (at every sample: measured in the solvers' benchmarks as within their noise).
+/// otherwise, at every sample. Measured: `solidpend run scenarios/paper-h200.toml`, the
+/// binaries with and without the check interleaved, minimum of 5: 6.53 s with it, 6.58 s
+/// without (the difference is noise).
 #[inline]
 pub fn check() {
     if requested() {

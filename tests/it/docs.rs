@@ -7,11 +7,16 @@ use std::path::Path;
 fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        // Caches (`.pytest_cache`, `__pycache__`) are not the project's text.
+        let name = path.file_name().unwrap_or_default().to_string_lossy();
+        if name.starts_with('.') || name == "__pycache__" {
+            continue;
+        }
         if path.is_dir() {
             files(&path, out);
         } else if path
             .extension()
-            .is_some_and(|e| e == "rs" || e == "toml" || e == "md")
+            .is_some_and(|e| ["rs", "toml", "md", "py", "pyi"].iter().any(|x| e == *x))
         {
             out.push(path);
         }
@@ -30,6 +35,7 @@ fn every_cited_document_is_in_the_repository() {
         "scenarios",
         "sweeps",
         "deploy",
+        "python",
     ] {
         files(&root.join(dir), &mut all);
     }
