@@ -8,7 +8,7 @@ verdicts, and draws the figure. It raises (exits non-zero) if a solver fails or 
 lacks the imported solver, so CI runs it as a test. From the repository's root:
 
     pip install ./python matplotlib
-    python examples/python/paper_fig4.py --out reports/python
+    python examples/python/paper_fig4.py --out reports/python [--overwrite]
 """
 
 from __future__ import annotations
@@ -116,7 +116,12 @@ def draw(curves: dict[str, Arrays], w: float, path: Path) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("reports/python"), help="output folder")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing figure")
     args = parser.parse_args()
+    path = args.out / "paper-fig4-h200.png"
+    # Nothing a user has is written over unasked: checked before any work.
+    if path.exists() and not args.overwrite:
+        raise SystemExit(f"{path} exists: give --overwrite to replace it, or another --out")
     args.out.mkdir(parents=True, exist_ok=True)
 
     info = solidpend.explain(SCENARIO)
@@ -133,7 +138,6 @@ def main() -> None:
 
     print_table([r, c])
     curves = {sid: r.trajectory(sid) for sid in SOLVERS} | {IMPORTED: c.trajectory(IMPORTED)}
-    path = args.out / "paper-fig4-h200.png"
     draw(curves, info["scenario"]["params"]["omega"], path)
     print(f"figure written to {path}")
 

@@ -9,16 +9,18 @@ The functions mirror the command line's nouns, over the same Rust library:
 - ``sweep(file, jobs=None)``: a sweep's points.csv columns as numpy arrays;
 - ``claims(file, jobs=None)``: a claims ledger's claims.json as a dict.
 
-A scenario is a path (``str`` or ``os.PathLike``), TOML text (a ``str`` holding a newline or
-an ``=``), a dict of the TOML's tables, or ``None`` for the embedded default (the paper's rod
-at h = 200 m). Units are SI throughout: s, m, kg, rad, rad/s. Bad input raises
+A scenario is a path (``os.PathLike``, or a ``str`` naming an existing file or holding no
+newline and no ``=``), TOML text (any other ``str``), a dict of the TOML's tables, or ``None``
+for the embedded default (the paper's rod at h = 200 m). Units are SI throughout: s, m, kg, rad, rad/s. Bad input raises
 ``InputError`` (a ``ValueError``) with the message the CLI prints; the reference failing
-raises ``SolverError``; any other solver failing is reported in ``Run.failed``. Long work
+raises ``SolverError``; any other solver failing is reported in ``Run.failed``; an output
+that cannot be written raises ``OutputError`` (an ``OSError``). Long work
 releases the GIL and stops on Ctrl-C (``KeyboardInterrupt``) within a sample.
 """
 
 from ._native import (
     InputError,
+    OutputError,
     Run,
     SolverError,
     __version__,
@@ -32,6 +34,7 @@ from ._native import (
 
 __all__ = [
     "InputError",
+    "OutputError",
     "Run",
     "SolverError",
     "__version__",

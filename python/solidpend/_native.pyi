@@ -1,8 +1,12 @@
 """Type stubs of ``solidpend._native``, the Rust extension (python/src/). Units: s, m, kg, rad,
-rad/s, N, J. Every function refuses bad input with ``InputError`` before any work."""
+rad/s, N, J. Every function refuses bad input with ``InputError`` before any work.
+
+The ``TypedDict`` classes here (``Trajectory``, ``ErrorTable``, ``Failure``,
+``ImportedArrays``) describe the dicts the functions take and return; they exist for type
+checkers only, so import them under ``if typing.TYPE_CHECKING:``."""
 
 import os
-from typing import Any, Mapping, Optional, Sequence, TypedDict, Union
+from typing import Any, Optional, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -11,14 +15,21 @@ __version__: str
 #: ``solidpend <version> (commit <hash>)``: the build, as run.json and sweep.json record it.
 library_version: str
 
-#: A scenario: a path (``str`` without newline or ``=``, or ``os.PathLike``), TOML text, a dict
-#: of the TOML's tables, or ``None`` for the embedded default (paper-h200).
-Scenario = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
+#: A scenario: a path (``os.PathLike``, or a ``str`` naming an existing file or holding no
+#: newline and no ``=``), TOML text (any other ``str``), a dict of the TOML's tables, or
+#: ``None`` for the embedded default (paper-h200).
+Scenario = Union[str, "os.PathLike[str]", dict[str, Any], None]
+#: Solver ids: a list or tuple of str (one str is refused).
+Solvers = Union[list[str], tuple[str, ...], None]
+Path = Union[str, "os.PathLike[str]"]
 
 FloatArray = npt.NDArray[np.float64]
 
 class InputError(ValueError):
     """Input refused before any work, with the message the CLI prints (file, key, value, rule)."""
+
+class OutputError(OSError):
+    """An output that could not be written; the previous report folder is left as it was."""
 
 class SolverError(RuntimeError):
     """The reference failed, so nothing could be compared; other failures are in ``Run.failed``."""
@@ -79,8 +90,10 @@ class Run:
         """The names ``trajectory`` takes: the solvers, then ``<id>.extrapolated``."""
     def trajectory(self, id: str) -> Trajectory:
         """Output ``id``'s samples: 1-D float64 arrays (``slack`` bool), read-only, no copy."""
-    def write(self, out: Union[str, "os.PathLike[str]", None] = "reports") -> str:
-        """Writes the CLI's report folder ``<out>/<name>``; returns its path."""
+    def write(self, out: Optional[Path] = None) -> str:
+        """Writes the CLI's report folder ``<out>/<name>`` (``out`` None: ``reports``); returns
+        its path. Refuses (``InputError``, nothing written) a folder solidpend did not make, a
+        link, or one holding the scenario file."""
 
 class ImportedArrays(TypedDict, total=False):
     """A trajectory of your own: ``t`` (s) or ``tau`` (= w t, rad), ``theta``, ``phi`` (rad or
@@ -100,7 +113,7 @@ def explain(scenario: Scenario = None) -> dict[str, Any]:
 
 def run(
     scenario: Scenario = None,
-    solvers: Optional[Sequence[str]] = None,
+    solvers: Solvers = None,
     convergence: Optional[int] = None,
     jobs: Optional[int] = None,
 ) -> Run:
@@ -111,8 +124,8 @@ def run(
 
 def compare(
     scenario: Scenario,
-    trajectories: Mapping[str, ImportedArrays],
-    solvers: Optional[Sequence[str]] = None,
+    trajectories: dict[str, ImportedArrays],
+    solvers: Solvers = None,
     convergence: Optional[int] = None,
     jobs: Optional[int] = None,
 ) -> Run:
@@ -120,9 +133,9 @@ def compare(
     ``[solvers.imported.<name>]`` compares a CSV file, beside the reference and the scenario's
     solvers (or ``solvers``)."""
 
-def sweep(sweep: Union[str, "os.PathLike[str]"], jobs: Optional[int] = None) -> dict[str, np.ndarray]:
+def sweep(sweep: Path, jobs: Optional[int] = None) -> dict[str, np.ndarray]:
     """Every point of a sweep file, as points.csv's columns: ``point`` int64, ``solver``,
     ``status``, ``message`` str arrays, every other column float64 (NaN where not measured)."""
 
-def claims(file: Union[str, "os.PathLike[str]"], jobs: Optional[int] = None) -> dict[str, Any]:
+def claims(file: Path, jobs: Optional[int] = None) -> dict[str, Any]:
     """A claims file's claims judged in each of its worlds: claims.json's content."""

@@ -6,6 +6,7 @@
 //! within a sample; a trajectory is handed to numpy without a copy (`run`). Bad input raises
 //! `solidpend.InputError`, a `ValueError`, with the message the CLI prints after `error: `.
 
+mod args;
 mod run;
 mod source;
 mod sweep;
@@ -19,11 +20,19 @@ use solidpend::claims::{self as lib_claims, ClaimsError};
 use solidpend::error::InputError as LibInputError;
 
 create_exception!(
-    _native,
+    solidpend,
     InputError,
     PyValueError,
     "Input solidpend refuses before any work (a scenario, sweep or claims file, an argument, an \
      array): the message names the file, the key and the value, as the command line's does."
+);
+
+create_exception!(
+    solidpend,
+    OutputError,
+    pyo3::exceptions::PyOSError,
+    "An output that could not be written (a full disk, a permission): the previous report \
+     folder, if any, is left as it was."
 );
 
 /// A library refusal as the Python exception.
@@ -61,10 +70,10 @@ fn explain<'py>(
 fn claims<'py>(
     py: Python<'py>,
     file: std::path::PathBuf,
-    jobs: Option<usize>,
+    jobs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let pool = solidpend::analysis::pool(jobs, "jobs").map_err(input_error)?;
-    let spec = lib_claims::read(&file).map_err(input_error)?;
+    let pool = solidpend::analysis::pool(args::jobs(jobs)?, "jobs").map_err(input_error)?;
+    let spec = work::detached(py, || lib_claims::read(&file))?.map_err(input_error)?;
     let ledger = work::detached(py, move || {
         pool.install(|| lib_claims::evaluate(spec, &|_| {}))
     })?;
@@ -80,6 +89,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("SolverError", py.get_type::<run::SolverError>())?;
+    m.add("OutputError", py.get_type::<OutputError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("library_version", solidpend::sweep::build())?;
     m.add_function(wrap_pyfunction!(explain, m)?)?;

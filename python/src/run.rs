@@ -16,7 +16,7 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use pyo3::types::{IntoPyDict, PyDict, PyList, PyString};
+use pyo3::types::{IntoPyDict, PyDict, PyList};
 
 use solidpend::analysis::{self, Analysis, Streams};
 use solidpend::error::{InputError as LibInputError, SolveError};
@@ -27,10 +27,10 @@ use solidpend::scenario::Scenario;
 use solidpend::solvers::{Sample, Samples};
 use solidpend::spec::SolverId;
 
-use crate::{input_error, source, work};
+use crate::{args, input_error, source, work};
 
 create_exception!(
-    _native,
+    solidpend,
     SolverError,
     PyRuntimeError,
     "The reference failed, so nothing could be compared (as the CLI's exit code 1 with no \
@@ -260,7 +260,12 @@ impl Run {
     /// one holding the scenario file. Returns the folder's path.
     #[pyo3(signature = (out=None))]
     fn write(&self, py: Python<'_>, out: Option<PathBuf>) -> PyResult<String> {
-        let out = out.unwrap_or_else(|| PathBuf::from("reports"));
+        // `""` is the working folder, as `--out ""` is for the CLI's probe.
+        let out = match out {
+            None => PathBuf::from("reports"),
+            Some(p) if p.as_os_str().is_empty() => PathBuf::from("."),
+            Some(p) => p,
+        };
         let name = self.analysis.scenario.name.clone();
         let folder = out.join(&name);
         let inputs: Vec<&Path> = self.input.iter().map(PathBuf::as_path).collect();
@@ -286,7 +291,7 @@ impl Run {
             }
             staging.commit(&files)
         })?;
-        let dir = written.map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let dir = written.map_err(|e| crate::OutputError::new_err(e.to_string()))?;
         Ok(dir.display().to_string())
     }
 
@@ -382,27 +387,6 @@ fn write_csv(
         .map_err(err)
 }
 
-/// A solver id from Python, with the CLI's message for an unknown one.
-fn solver_ids(names: Option<Vec<String>>) -> PyResult<Option<Vec<SolverId>>> {
-    names
-        .map(|names| {
-            names
-                .iter()
-                .map(|s| {
-                    s.parse::<SolverId>().map_err(|_| {
-                        input_error(LibInputError::Argument {
-                            message: format!(
-                                "solvers: unknown solver `{s}`; known solvers are {}",
-                                SolverId::list()
-                            ),
-                        })
-                    })
-                })
-                .collect()
-        })
-        .transpose()
-}
-
 /// How a run was asked for, for run.json.
 fn invocation(call: &str, sc: &Scenario) -> Invocation {
     let now = std::time::SystemTime::now()
@@ -424,7 +408,7 @@ fn execute(
     call: &str,
     sc: Scenario,
     selection: Option<Vec<SolverId>>,
-    convergence: Option<u32>,
+    convergence: Option<i64>,
     jobs: Option<usize>,
 ) -> PyResult<Run> {
     let pool = solidpend::analysis::pool(jobs, "jobs").map_err(input_error)?;
@@ -437,11 +421,15 @@ fn execute(
             .with_convergence(Some(n), "convergence")
             .map_err(input_error)?,
     };
-    let input = (!sc.source.starts_with('<')).then(|| PathBuf::from(&sc.source));
+    // Absolute now: a later `os.chdir` must not make `write` miss the file it protects.
+    let input = (!sc.source.starts_with('<'))
+        .then(|| std::path::absolute(&sc.source).unwrap_or_else(|_| PathBuf::from(&sc.source)));
     let invocation = invocation(call, &sc);
-    let prepared = py
-        .detach(|| analysis::prepare(sc, selection.as_deref()))
-        .map_err(input_error)?;
+    // Newton shooting for a periodic orbit can take a while: Ctrl-C is honoured.
+    let prepared = work::detached(py, || {
+        analysis::prepare_as(sc, selection.as_deref(), "solvers")
+    })?
+    .map_err(input_error)?;
     let kept = Kept {
         n_samples: prepared.scenario.time.n_samples(),
         kept: Mutex::new(BTreeMap::new()),
@@ -505,11 +493,12 @@ fn arrays<'py>(py: Python<'py>, c: Columns) -> PyResult<Bound<'py, PyDict>> {
 pub(crate) fn run(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
-    solvers: Option<Vec<String>>,
-    convergence: Option<u32>,
-    jobs: Option<usize>,
+    solvers: Option<&Bound<'_, PyAny>>,
+    convergence: Option<&Bound<'_, PyAny>>,
+    jobs: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Run> {
-    let selection = solver_ids(solvers)?;
+    let selection = args::solvers(solvers)?;
+    let (convergence, jobs) = (args::convergence(convergence)?, args::jobs(jobs)?);
     let sc = source::scenario(py, scenario)?;
     execute(py, "run", sc, selection, convergence, jobs)
 }
@@ -527,90 +516,132 @@ pub(crate) fn compare(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
     trajectories: &Bound<'_, PyDict>,
-    solvers: Option<Vec<String>>,
-    convergence: Option<u32>,
-    jobs: Option<usize>,
+    solvers: Option<&Bound<'_, PyAny>>,
+    convergence: Option<&Bound<'_, PyAny>>,
+    jobs: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Run> {
-    let mut selection = solver_ids(solvers)?;
+    let mut selection = args::solvers(solvers)?;
+    let (convergence, jobs) = (args::convergence(convergence)?, args::jobs(jobs)?);
     let mut sc = source::scenario(py, scenario)?;
+    let file = sc.source.clone();
+    // Every refusal names the scenario, the trajectory's key and the value, as a file's do.
+    let refuse = |key: &str, value: String, rule: &str| {
+        input_error(LibInputError::Invalid {
+            file: file.clone(),
+            key: key.to_string(),
+            value,
+            rule: rule.to_string(),
+        })
+    };
     if trajectories.is_empty() {
-        return Err(input_error(LibInputError::Argument {
-            message: "trajectories = {}: give at least one, as {\"name\": {\"t\": ..., \"theta\": ..., \"phi\": ...}}".into(),
-        }));
+        return Err(refuse(
+            "trajectories",
+            "{}".into(),
+            "give at least one, as {\"name\": {\"t\": ..., \"theta\": ..., \"phi\": ...}}",
+        ));
     }
     let numpy = py.import("numpy")?;
+    let repr = |v: &Bound<'_, PyAny>| {
+        let r = v.repr().map(|r| r.to_string()).unwrap_or_default();
+        if r.chars().count() > 60 {
+            format!("{}...", r.chars().take(60).collect::<String>())
+        } else {
+            r
+        }
+    };
     for (name, t) in trajectories.iter() {
-        let name: String = name.extract().map_err(|_| {
-            input_error(LibInputError::Argument {
-                message: format!(
-                    "trajectories: a name must be a str, not {}",
-                    name.repr().map(|r| r.to_string()).unwrap_or_default()
-                ),
-            })
-        })?;
-        let key = format!("trajectories[{name:?}]");
-        let refuse = |message: String| {
-            input_error(LibInputError::Argument {
-                message: format!("{key}: {message}"),
-            })
+        let Ok(name) = name.extract::<String>() else {
+            return Err(refuse("trajectories", repr(&name), "a name must be a str"));
         };
+        let key = format!("trajectories[{name:?}]");
         let t = t.cast::<PyDict>().map_err(|_| {
-            refuse("must be a dict of arrays, {\"t\": ..., \"theta\": ..., \"phi\": ...}".into())
+            refuse(
+                &key,
+                repr(&t),
+                "must be a dict of arrays, {\"t\": ..., \"theta\": ..., \"phi\": ...}",
+            )
         })?;
         for k in t.keys() {
-            let k: String = k.extract().unwrap_or_default();
-            if !TRAJECTORY_KEYS.contains(&k.as_str()) {
-                return Err(refuse(format!(
-                    "unknown key {k:?}; the keys are {}",
-                    TRAJECTORY_KEYS.join(", ")
-                )));
+            if !k
+                .extract::<String>()
+                .is_ok_and(|k| TRAJECTORY_KEYS.contains(&k.as_str()))
+            {
+                return Err(refuse(
+                    &key,
+                    repr(&k),
+                    &format!(
+                        "is not a key of a trajectory; the keys are {}",
+                        TRAJECTORY_KEYS.join(", ")
+                    ),
+                ));
             }
         }
+        // Each column as a 1-D float64 array, from anything numpy reads as real numbers.
         let column = |k: &str| -> PyResult<Option<PyReadonlyArray1<'_, f64>>> {
             let Some(v) = t.get_item(k)? else {
                 return Ok(None);
             };
+            let at = format!("{key}.{k}");
             let a = numpy
-                .call_method1("ascontiguousarray", (v,))
-                .and_then(|a| a.call_method1("astype", ("float64",)))
-                .map_err(|e| refuse(format!("{k}: not an array of numbers: {e}")))?;
+                .call_method1("asarray", (&v,))
+                .map_err(|e| refuse(&at, repr(&v), &format!("not an array of numbers: {e}")))?;
+            let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
+            if !matches!(kind.as_str(), "f" | "i" | "u") {
+                let dtype = a.getattr("dtype")?.str()?.to_string();
+                return Err(refuse(
+                    &at,
+                    repr(&v),
+                    &format!("must be an array of real numbers, not of {dtype}"),
+                ));
+            }
+            let a = numpy.call_method1("ascontiguousarray", (a, "float64"))?;
             a.extract::<PyReadonlyArray1<f64>>()
                 .map(Some)
-                .map_err(|_| refuse(format!("{k}: must be one-dimensional")))
+                .map_err(|_| refuse(&at, repr(&v), "must be one-dimensional"))
         };
         let (time, time_var) = match (column("t")?, column("tau")?) {
-            (Some(_), Some(_)) => return Err(refuse("gives both t and tau; give one".into())),
+            (Some(_), Some(_)) => {
+                return Err(refuse(
+                    &key,
+                    "{...}".into(),
+                    "gives both t and tau; give one",
+                ));
+            }
             (Some(t), None) => (t, TimeVar::T),
             (None, Some(tau)) => (tau, TimeVar::Tau),
-            (None, None) => return Err(refuse("needs a time array, t (s) or tau (rad)".into())),
+            (None, None) => {
+                return Err(refuse(
+                    &key,
+                    "{...}".into(),
+                    "needs a time array, t (s) or tau (rad)",
+                ));
+            }
         };
-        let need = |k: &str| column(k)?.ok_or_else(|| refuse(format!("needs {k}")));
+        let need =
+            |k: &str| column(k)?.ok_or_else(|| refuse(&key, "{...}".into(), &format!("needs {k}")));
         let (theta, phi) = (need("theta")?, need("phi")?);
         let rates = match (column("theta_dot")?, column("phi_dot")?) {
             (Some(a), Some(b)) => Some([a, b]),
             (None, None) => None,
             _ => {
                 return Err(refuse(
-                    "gives one rate without the other: give theta_dot and phi_dot, or neither"
-                        .into(),
+                    &key,
+                    "{...}".into(),
+                    "gives one rate without the other: give theta_dot and phi_dot, or neither",
                 ));
             }
         };
         let angles = match t.get_item("angles")? {
             None => Angles::Rad,
-            Some(a) => match a
-                .cast::<PyString>()
-                .ok()
-                .and_then(|s| s.to_str().ok().map(str::to_owned))
-                .as_deref()
-            {
+            Some(a) => match a.extract::<String>().ok().as_deref() {
                 Some("rad") => Angles::Rad,
                 Some("deg") => Angles::Deg,
                 _ => {
-                    return Err(refuse(format!(
-                        "angles = {}: expected \"rad\" or \"deg\"",
-                        a.repr()?
-                    )));
+                    return Err(refuse(
+                        &format!("{key}.angles"),
+                        repr(&a),
+                        "expected \"rad\" or \"deg\"",
+                    ));
                 }
             },
         };
@@ -623,9 +654,11 @@ pub(crate) fn compare(
                 None => None,
             },
         };
-        sc = sc
-            .with_arrays(&name, &key, "<arrays>", &arrays, time_var, angles)
-            .map_err(input_error)?;
+        // Reading and resampling a long trajectory takes a while: off the GIL, Ctrl-C honoured.
+        sc = work::detached(py, || {
+            sc.with_arrays(&name, &key, "<arrays>", &arrays, time_var, angles)
+        })?
+        .map_err(input_error)?;
         if let Some(sel) = selection.as_mut() {
             sel.push(SolverId::imported(&name));
         }

@@ -1,6 +1,8 @@
-//! Where a scenario comes from: `None` (the embedded default, `paper-h200`), a path (a `str`
-//! naming a file, or any `os.PathLike`), TOML text (a `str` holding a newline or an `=`), or a
-//! dict of the TOML's tables (turned into TOML text, then read as a file's text is). Text and
+//! Where a scenario comes from: `None` (the embedded default, `paper-h200`), a path (any
+//! `os.PathLike`, or a `str` that names an existing file or holds no newline and no `=`), TOML
+//! text (any other `str`), or a dict of the TOML's tables (turned into TOML text, then read as a
+//! file's text is; nested at most [`MAX_DEPTH`] deep, so a dict that contains itself is
+//! refused rather than followed). Text and
 //! dicts are named `<string>` and `<dict>` in messages; a relative path inside them (an
 //! imported CSV) is relative to the working folder, as for the embedded default.
 
@@ -10,14 +12,20 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use solidpend::error::InputError as LibInputError;
 use solidpend::scenario::Scenario;
 
-use crate::input_error;
+use crate::{input_error, work};
 
 /// The name a scenario given as text or a dict takes when it sets none.
 pub(crate) const DEFAULT_NAME: &str = "scenario";
 
-/// Whether a `str` is TOML text rather than a path: a path has no newline and no `=`.
+/// How deep a dict scenario's tables and arrays may nest: a scenario's deepest key is three
+/// tables down (`solvers.formula.<name>.let`), so 64 is far beyond any scenario and far short of
+/// the native stack's limit.
+pub(crate) const MAX_DEPTH: usize = 64;
+
+/// Whether a `str` is TOML text rather than a path: not the name of an existing file, and
+/// holding a newline or an `=` (which no TOML document lacks and few paths have).
 pub(crate) fn is_text(s: &str) -> bool {
-    s.contains('\n') || s.contains('=')
+    (s.contains('\n') || s.contains('=')) && !std::path::Path::new(s).is_file()
 }
 
 /// The validated scenario `obj` names, holds or describes.
@@ -25,18 +33,19 @@ pub(crate) fn scenario(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResu
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return Ok(Scenario::embedded_default());
     };
+    // Validation reads the files a scenario imports: long enough to want Ctrl-C.
     let parsed = if let Ok(d) = obj.cast::<PyDict>() {
         let text = dict_to_toml(d)?;
-        py.detach(|| Scenario::parse(&text, "<dict>", Some(DEFAULT_NAME)))
+        work::detached(py, || Scenario::parse(&text, "<dict>", Some(DEFAULT_NAME)))?
     } else if let Ok(s) = obj.cast::<PyString>() {
         let s = s.to_str()?.to_string();
         if is_text(&s) {
-            py.detach(|| Scenario::parse(&s, "<string>", Some(DEFAULT_NAME)))
+            work::detached(py, || Scenario::parse(&s, "<string>", Some(DEFAULT_NAME)))?
         } else {
-            py.detach(|| Scenario::load(std::path::Path::new(&s)))
+            work::detached(py, || Scenario::load(std::path::Path::new(&s)))?
         }
     } else if let Ok(path) = obj.extract::<std::path::PathBuf>() {
-        py.detach(|| Scenario::load(&path))
+        work::detached(py, || Scenario::load(&path))?
     } else {
         return Err(input_error(LibInputError::Argument {
             message: format!(
@@ -52,7 +61,7 @@ pub(crate) fn scenario(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResu
 /// dicts (numpy's scalars among them, through `float` and `int`); anything else is refused
 /// naming its key path.
 pub(crate) fn dict_to_toml(d: &Bound<'_, PyDict>) -> PyResult<String> {
-    let table = table(d, "")?;
+    let table = table(d, "", 0)?;
     toml::to_string(&table).map_err(|e| {
         input_error(LibInputError::Argument {
             message: format!("<dict>: cannot be written as TOML: {e}"),
@@ -60,13 +69,14 @@ pub(crate) fn dict_to_toml(d: &Bound<'_, PyDict>) -> PyResult<String> {
     })
 }
 
-fn table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
+fn table(d: &Bound<'_, PyDict>, prefix: &str, depth: usize) -> PyResult<toml::Table> {
     let mut t = toml::Table::new();
     for (k, v) in d.iter() {
         let key: String = k.extract().map_err(|_| {
+            let shown = k.repr().map(|r| r.to_string()).unwrap_or_default();
             refuse(
-                prefix,
-                &k.repr().map(|r| r.to_string()).unwrap_or_default(),
+                &format!("{prefix}[{shown}]"),
+                &v.repr().map(|r| r.to_string()).unwrap_or_default(),
                 "a key must be a str",
             )
         })?;
@@ -75,14 +85,31 @@ fn table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
         } else {
             format!("{prefix}.{key}")
         };
-        t.insert(key, value(&v, &path)?);
+        t.insert(key, value(&v, &path, depth)?);
     }
     Ok(t)
 }
 
-fn value(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
-    Ok(if v.is_instance_of::<PyBool>() {
-        toml::Value::Boolean(v.extract()?)
+fn value(v: &Bound<'_, PyAny>, path: &str, depth: usize) -> PyResult<toml::Value> {
+    let nested = v.is_instance_of::<PyDict>()
+        || v.is_instance_of::<PyList>()
+        || v.is_instance_of::<PyTuple>();
+    if nested && depth >= MAX_DEPTH {
+        return Err(refuse(
+            path,
+            "...",
+            &format!(
+                "nested more than {MAX_DEPTH} tables or arrays deep (a dict or list that \
+                 contains itself?)"
+            ),
+        ));
+    }
+    let numpy_bool = v
+        .get_type()
+        .name()
+        .is_ok_and(|n| n == "bool" || n == "bool_");
+    Ok(if v.is_instance_of::<PyBool>() || numpy_bool {
+        toml::Value::Boolean(v.is_truthy()?)
     } else if v.is_instance_of::<PyInt>() {
         match v.extract::<i64>() {
             Ok(i) => toml::Value::Integer(i),
@@ -99,11 +126,11 @@ fn value(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
     } else if let Ok(s) = v.cast::<PyString>() {
         toml::Value::String(s.to_str()?.to_string())
     } else if let Ok(d) = v.cast::<PyDict>() {
-        toml::Value::Table(table(d, path)?)
+        toml::Value::Table(table(d, path, depth + 1)?)
     } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         let mut items = Vec::new();
         for (i, item) in v.try_iter()?.enumerate() {
-            items.push(value(&item?, &format!("{path}[{i}]"))?);
+            items.push(value(&item?, &format!("{path}[{i}]"), depth + 1)?);
         }
         toml::Value::Array(items)
     } else if let Ok(i) = v.call_method0("__index__").and_then(|i| i.extract::<i64>()) {

@@ -26,11 +26,10 @@ const TEXT: [&str; 3] = ["solver", "status", "message"];
 pub(crate) fn sweep<'py>(
     py: Python<'py>,
     sweep: PathBuf,
-    jobs: Option<usize>,
+    jobs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let pool = solidpend::analysis::pool(jobs, "jobs").map_err(input_error)?;
-    let plan = py
-        .detach(|| lib_sweep::read(&sweep).and_then(lib_sweep::plan))
+    let pool = solidpend::analysis::pool(crate::args::jobs(jobs)?, "jobs").map_err(input_error)?;
+    let plan = work::detached(py, || lib_sweep::read(&sweep).and_then(lib_sweep::plan))?
         .map_err(input_error)?;
     let text: Vec<u8> = work::detached(py, || {
         let indices: Vec<usize> = (1..=plan.sweep.len()).collect();

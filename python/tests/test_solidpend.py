@@ -209,9 +209,13 @@ def test_bad_input_raises_input_error_with_the_clis_message(cli: Path, tmp_path:
         with pytest.raises(solidpend.InputError) as caught:
             call()
         assert isinstance(caught.value, ValueError)
-        # An argument is named as the caller gave it: `convergence`, where the CLI's is the
-        # flag `--convergence`; the rest of the message is the same.
-        expected = cli_message(cli, *args).replace("--convergence =", "convergence =")
+        # An argument is named as the caller gave it: `convergence`, `solvers`, where the
+        # CLI's are the flags `--convergence`, `--solvers`; the rest of the message is the same.
+        expected = (
+            cli_message(cli, *args)
+            .replace("--convergence =", "convergence =")
+            .replace("--solvers:", "solvers:")
+        )
         assert str(caught.value) == expected, what
     assert not (tmp_path / "out").exists()  # nothing written, by either
     assert sorted(os.listdir(ROOT)) == before
@@ -225,25 +229,46 @@ def test_bad_arrays_and_arguments_name_the_key_and_value(moderate: solidpend.Run
     nan = np.array(tr["theta"])
     nan[5] = np.nan
     cases = [
-        ({"x": {"t": backwards, "theta": tr["theta"], "phi": tr["phi"]}}, r"trajectories\[\"x\"\] = <arrays>: `t\[17\]` = 0\.8 does not follow `t\[16\]` = 0\.8: times must increase strictly"),
+        ({"x": {"t": backwards, "theta": tr["theta"], "phi": tr["phi"]}}, r"^\S+moderate\.toml: trajectories\[\"x\"\] = <arrays>: `t\[17\]` = 0\.8 does not follow `t\[16\]` = 0\.8: times must increase strictly$"),
         ({"x": {"t": t, "theta": nan, "phi": tr["phi"]}}, r"`theta\[5\]` = NaN is not a finite number"),
         ({"x": {"t": t, "theta": tr["theta"][:-1], "phi": tr["phi"]}}, r"`theta` has 1200 values but `t` has 1201"),
-        ({"x": {"t": t[:600], "theta": tr["theta"][:600], "phi": tr["phi"][:600]}}, r"before the run's end"),
+        ({"x": {"t": t[:600], "theta": tr["theta"][:600], "phi": tr["phi"][:600]}}, r"the arrays end at t = 29\.95\d* s, before the run's end"),
         ({"x": {"t": t, "theta": tr["theta"], "phi": tr["phi"], "theta_dot": tr["theta_dot"]}}, r"one rate without the other"),
-        ({"x": {"t": t, "theta": tr["theta"], "phi": tr["phi"], "speed": t}}, r"unknown key \"speed\""),
+        ({"x": {"t": t, "theta": tr["theta"], "phi": tr["phi"], "speed": t}}, r"trajectories\[\"x\"\] = 'speed': is not a key of a trajectory; the keys are t, tau, theta"),
+        ({"x": {"t": t, "theta": [str(v) for v in tr["theta"]], "phi": tr["phi"]}}, r"trajectories\[\"x\"\]\.theta = \['.*must be an array of real numbers, not of <U"),
+        ({"x": {"t": t, "theta": tr["theta"] > 0, "phi": tr["phi"]}}, r"\.theta = .*not of bool"),
+        ({"x": {"t": t, "theta": tr["theta"] + 0j, "phi": tr["phi"]}}, r"\.theta = .*not of complex128"),
+        ({"x": {"t": t, "theta": tr["theta"], "phi": None}}, r"\.phi = None: must be an array of real numbers, not of object"),
+        ({"x": {"t": t, "theta": np.stack([tr["theta"], tr["theta"]]), "phi": tr["phi"]}}, r"\.theta = .*must be one-dimensional"),
+        ({"Mine": {"t": t, "theta": tr["theta"], "phi": tr["phi"]}, "mine": {"t": t, "theta": tr["theta"], "phi": tr["phi"]}}, r"trajectories\[\"mine\"\] = \"mine\": the solver `imported-Mine` is already imported: names that differ only in case"),
         ({"bad name": {"t": t, "theta": tr["theta"], "phi": tr["phi"]}}, r"a name must be 1 to"),
     ]
     for trajectories, message in cases:
         with pytest.raises(solidpend.InputError, match=message):
             solidpend.compare(MODERATE, trajectories)
-    with pytest.raises(solidpend.InputError, match=r"^jobs 0: at least one worker is needed$"):
-        solidpend.run(MODERATE, jobs=0)
+    arguments = [
+        (dict(jobs=0), r"^jobs 0: at least one worker is needed$"),
+        (dict(jobs=-1), r"^jobs -1: at least one worker is needed$"),
+        (dict(jobs=2**64), r"^jobs 18446744073709551616: at most \d+ workers"),
+        (dict(jobs=True), r"^jobs = True: must be a whole number \(of worker threads\) or None$"),
+        (dict(jobs=1.5), r"^jobs = 1\.5: must be a whole number"),
+        (dict(convergence=True), r"^convergence = True: must be a whole number"),
+        (dict(convergence=-1), r"moderate\.toml: convergence = -1: must be a whole number from 3 to 6"),
+        (dict(convergence=2**70), r"moderate\.toml: convergence = 9223372036854775807: must be a whole number from 3 to 6"),
+        (dict(solvers="rk4"), r"^solvers = 'rk4': a list of solver ids, such as \['rk4'\], not one str$"),
+        (dict(solvers=[1]), r"^solvers: 1 is not a solver id \(a str\)$"),
+    ]
+    for kwargs, message in arguments:
+        with pytest.raises(solidpend.InputError, match=message):
+            solidpend.run(MODERATE, **kwargs)
     with pytest.raises(solidpend.InputError, match=r"unknown solver `nope`; known solvers are reference, rk4"):
         solidpend.run(MODERATE, solvers=["nope"])
     with pytest.raises(solidpend.InputError, match=r"trajectory\(\"nope\"\): no such output"):
         moderate.trajectory("nope")
     with pytest.raises(solidpend.InputError, match=r"<dict>: string\.length = None: a TOML value must be"):
         solidpend.explain({"string": {"length": None}})
+    with pytest.raises(solidpend.InputError, match=r"<dict>: string\[1\] = 2\.0: a key must be a str"):
+        solidpend.explain({"string": {1: 2.0}})
 
 
 def test_a_scenario_as_text_or_dict_runs_as_its_file(moderate: solidpend.Run) -> None:
@@ -303,6 +328,11 @@ def test_ctrl_c_interrupts_a_long_run_within_a_second() -> None:
     for call in (
         lambda: solidpend.run(long_scenario(), solvers=["rk4"]),
         lambda: solidpend.sweep(ROOT / "sweeps" / "series-validity.toml", jobs=1),
+        lambda: solidpend.compare(
+            long_scenario(),
+            {"flat": {"t": np.linspace(0.0, 1e5, 5), "theta": np.zeros(5), "phi": np.zeros(5)}},
+            solvers=["rk4"],
+        ),
     ):
         sent.clear()
         timer = threading.Timer(1.0, interrupt)
@@ -381,3 +411,67 @@ def test_the_example_script_runs(tmp_path: Path) -> None:
     figure = tmp_path / "paper-fig4-h200.png"
     assert figure.stat().st_size > 10_000
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_dict_that_contains_itself_is_refused_not_followed() -> None:
+    d: dict = {}
+    d["string"] = d
+    with pytest.raises(solidpend.InputError, match=r"nested more than 64 tables or arrays deep"):
+        solidpend.run(d)
+    x: list = []
+    x.append(x)
+    with pytest.raises(solidpend.InputError, match=r"<dict>: description(\[0\])+ = \.\.\.: nested more than 64"):
+        solidpend.explain({"description": x})
+    deep: dict = {}
+    for _ in range(20_000):
+        deep = {"a": deep}
+    with pytest.raises(solidpend.InputError, match=r"nested more than 64"):
+        solidpend.explain(deep)
+
+
+def test_errors_can_be_pickled_across_processes() -> None:
+    import pickle
+
+    with pytest.raises(solidpend.InputError) as caught:
+        solidpend.run("missing.toml")
+    e = caught.value
+    back = pickle.loads(pickle.dumps(e))
+    assert type(back) is solidpend.InputError and str(back) == str(e)
+    assert type(e).__module__ == "solidpend"
+
+
+def test_the_reference_failing_raises_solver_error(cli: Path, tmp_path: Path) -> None:
+    # A rate of 1e9 rad/s: DOP853 runs away in its first interval; the CLI exits 1.
+    text = MODERATE.read_text().split("[check]")[0].replace("\nphi = 0.05\n", "\nphi = 0.05\ntheta_dot = 1e9\n")
+    path = tmp_path / "runaway.toml"
+    path.write_text(text)
+    with pytest.raises(solidpend.SolverError) as caught:
+        solidpend.run(path, solvers=["rk4"])
+    done = run_cli(cli, "run", str(path), "--solvers", "rk4", "--out", str(tmp_path / "out"))
+    assert done.returncode == 1
+    assert done.stderr.strip().splitlines()[-1] == f"error: {caught.value}"
+    assert "solver `reference` failed at t = " in str(caught.value)
+
+
+def test_write_refuses_the_folder_holding_the_scenario_after_a_chdir(
+    cli: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out = tmp_path / "a"
+    assert run_cli(cli, "run", str(MODERATE), "--out", str(out)).returncode == 0
+    mine = out / "moderate" / "moderate.toml"
+    mine.write_text(MODERATE.read_text())
+    before = sorted(p.name for p in (out / "moderate").iterdir())
+    monkeypatch.chdir(out / "moderate")
+    r = solidpend.run("moderate.toml", solvers=["rk4"])
+    monkeypatch.chdir(tmp_path)  # the relative path names nothing here now
+    with pytest.raises(solidpend.InputError, match=r"moderate\.toml"):
+        r.write("a")
+    assert mine.read_text() == MODERATE.read_text()
+    assert sorted(p.name for p in (out / "moderate").iterdir()) == before
+
+
+def test_a_path_with_an_equals_sign_is_read_as_a_file(tmp_path: Path) -> None:
+    folder = tmp_path / "a=b"
+    folder.mkdir()
+    (folder / "s.toml").write_text(MODERATE.read_text())
+    assert solidpend.explain(str(folder / "s.toml"))["scenario"]["name"] == "s"

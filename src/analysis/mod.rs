@@ -31,7 +31,7 @@ pub use convergence::{Convergence, Finding};
 pub use engines::{EnergyBudget, EnginePair, EngineRun, Engines};
 pub use fold::{DiagnosticSummary, Fold, Row, Shown};
 pub use metrics::{ErrorMetrics, QuantityError};
-pub use prepare::{Prepared, prepare};
+pub use prepare::{Prepared, prepare, prepare_as};
 pub use streams::{Collect, Nowhere, Streams};
 pub use verdict::Class;
 pub use warnings::Warning;

@@ -50,7 +50,16 @@ impl Prepared {
 /// Checks the `--solvers` selection against the scenario and resolves the initial state.
 /// `selection` lists solver ids; `reference` always runs whether listed or not.
 pub fn prepare(scenario: Scenario, selection: Option<&[SolverId]>) -> Result<Prepared, InputError> {
-    let specs = select(&scenario, selection)?;
+    prepare_as(scenario, selection, "--solvers")
+}
+
+/// [`prepare`], a refused selection named as `flag` (the Python binding's `solvers`).
+pub fn prepare_as(
+    scenario: Scenario,
+    selection: Option<&[SolverId]>,
+    flag: &str,
+) -> Result<Prepared, InputError> {
+    let specs = select(&scenario, selection, flag)?;
     let (initial, orbit) = match scenario.initial {
         Initial::State { state } => (state, None),
         Initial::Periodic => {
@@ -95,6 +104,7 @@ pub fn prepare(scenario: Scenario, selection: Option<&[SolverId]>) -> Result<Pre
 fn select(
     scenario: &Scenario,
     selection: Option<&[SolverId]>,
+    flag: &str,
 ) -> Result<Vec<SolverSpec>, InputError> {
     let Some(ids) = selection else {
         return Ok(scenario.solvers.clone());
@@ -102,7 +112,7 @@ fn select(
     if let Some(id) = ids.iter().find(|id| scenario.find_solver(**id).is_none()) {
         return Err(InputError::Argument {
             message: format!(
-                "--solvers: scenario `{}` ({}) does not configure `{id}`: add it to its \
+                "{flag}: scenario `{}` ({}) does not configure `{id}`: add it to its \
                  [solvers] table",
                 scenario.name, scenario.source
             ),

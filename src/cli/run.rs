@@ -34,7 +34,7 @@ pub(super) fn run_command(
             let s = match convergence {
                 None => s,
                 Some(1) => s.with_convergence(None, "--convergence")?,
-                Some(n) => s.with_convergence(Some(n), "--convergence")?,
+                Some(n) => s.with_convergence(Some(i64::from(n)), "--convergence")?,
             };
             analysis::prepare(s, selection)
         })

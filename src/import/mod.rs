@@ -178,7 +178,15 @@ pub fn load(
     n_samples: usize,
 ) -> Result<Imported, ImportError> {
     let table = read::read(req)?;
-    place(table, req.shown, req.time, req.omega, grid_times, n_samples)
+    place(
+        table,
+        ("the file starts", "the file ends"),
+        req.shown,
+        req.time,
+        req.omega,
+        grid_times,
+        n_samples,
+    )
 }
 
 /// A trajectory held in memory (the Python binding's `compare`), column by column, in the
@@ -208,12 +216,22 @@ pub fn from_arrays(
     n_samples: usize,
 ) -> Result<Imported, ImportError> {
     let table = read::from_arrays(arrays, shown, time, angles, omega)?;
-    place(table, shown, time, omega, grid_times, n_samples)
+    place(
+        table,
+        ("the arrays start", "the arrays end"),
+        shown,
+        time,
+        omega,
+        grid_times,
+        n_samples,
+    )
 }
 
-/// A read table checked against the run's span and put on its grid.
+/// A read table checked against the run's span and put on its grid; `noun` is how messages
+/// say that it starts and ends (`the file starts`, `the file ends`).
 fn place(
     table: read::Table,
+    noun: (&str, &str),
     shown: &str,
     time: TimeVar,
     omega: f64,
@@ -254,7 +272,8 @@ fn place(
             table.lines.map(|l| l.0),
             None,
             format!(
-                "the file starts at {}, after the run's start: {needs}",
+                "{} at {}, after the run's start: {needs}",
+                noun.0,
                 when(first)
             ),
         ));
@@ -264,7 +283,8 @@ fn place(
             table.lines.map(|l| l.1),
             None,
             format!(
-                "the file ends at {}, before the run's end: {needs}",
+                "{} at {}, before the run's end: {needs}",
+                noun.1,
                 when(last)
             ),
         ));

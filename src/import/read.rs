@@ -372,6 +372,7 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
     };
     let mut prev: Option<(f64, f64, u64)> = None;
     while let Some(line) = next(&mut rdr, &mut rec)? {
+        crate::interrupt::check();
         if rec.len() != names.len() {
             return Err(err(
                 Some(line),

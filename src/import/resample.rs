@@ -111,6 +111,7 @@ fn max_diff(a: &Cubic, b: &Cubic, grid: &dyn Fn(usize) -> f64, n: usize, dense: 
         worst[1] = worst[1].max((sa - sb).abs());
     };
     for k in 0..n {
+        crate::interrupt::check();
         at(grid(k));
     }
     if dense && n > 0 {
@@ -120,6 +121,7 @@ fn max_diff(a: &Cubic, b: &Cubic, grid: &dyn Fn(usize) -> f64, n: usize, dense: 
             if a.x[i] > hi {
                 break;
             }
+            crate::interrupt::check();
             let h = a.x[i + 1] - a.x[i];
             for s in PHASES {
                 let t = a.x[i] + s * h;
@@ -141,6 +143,7 @@ fn on_grid(
 ) {
     let mut cur = Cursor::new();
     for k in 0..n {
+        crate::interrupt::check();
         let t = grid(k);
         put(k, c.eval(cur.locate(c.x, t), t));
     }

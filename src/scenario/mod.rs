@@ -150,13 +150,13 @@ impl Scenario {
     /// `[convergence]` key is: `key` names where the request came from in a refusal.
     pub fn with_convergence(
         mut self,
-        levels: Option<u32>,
+        levels: Option<i64>,
         key: &str,
     ) -> Result<Scenario, InputError> {
         let c = rules::Check {
             file: &self.source.clone(),
         };
-        self.convergence_levels = validate::convergence(&c, key, levels.map(i64::from), &self)?;
+        self.convergence_levels = validate::convergence(&c, key, levels, &self)?;
         Ok(self)
     }
 

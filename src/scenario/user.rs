@@ -289,8 +289,8 @@ impl super::Scenario {
                 key,
                 format!("{name:?}"),
                 format!(
-                    "the scenario already imports {other:?} (`[solvers.imported.{other}]`): \
-                     names that differ only in case would write colliding files; rename one"
+                    "the solver `imported-{other}` is already imported: names that differ only \
+                     in case would write colliding files; rename one"
                 ),
             ));
         }

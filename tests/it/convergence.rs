@@ -96,7 +96,7 @@ fn rk4_conserves_energy_with_a_fixed_anchor() {
 /// The shipped scenario `name` analysed with a convergence study of `levels` levels.
 fn studied(name: &str, levels: u32) -> analysis::Analysis {
     let sc = shipped(name)
-        .with_convergence(Some(levels), "test")
+        .with_convergence(Some(i64::from(levels)), "test")
         .unwrap();
     analysis::execute(
         analysis::prepare(sc, None).unwrap(),

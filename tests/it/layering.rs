@@ -13,8 +13,8 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("formula", &["model"]),
     ("spec", &["model"]),
     ("series", &["model", "spec"]),
-    ("import", &[]),
     ("interrupt", &[]),
+    ("import", &["interrupt"]),
     (
         "solvers",
         &["error", "model", "spec", "series", "formula", "interrupt"],

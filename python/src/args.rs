@@ -1,0 +1,99 @@
+//! The keyword arguments the functions share, checked as the CLI checks its flags and refused
+//! with `InputError` naming the argument as the caller gave it: `jobs` and `convergence` must
+//! be ints (not bools, which Python counts as ints), `solvers` a list or tuple of ids (not one
+//! str, which Python would iterate letter by letter).
+
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyInt, PyString};
+
+use solidpend::error::InputError as LibInputError;
+use solidpend::spec::SolverId;
+
+use crate::input_error;
+
+fn argument(message: String) -> PyErr {
+    input_error(LibInputError::Argument { message })
+}
+
+/// A whole number given as `name`, or `None`.
+fn whole(obj: Option<&Bound<'_, PyAny>>, name: &str, what: &str) -> PyResult<Option<i128>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    if obj.is_instance_of::<PyBool>() || !obj.is_instance_of::<PyInt>() {
+        return Err(argument(format!(
+            "{name} = {}: must be a whole number ({what}) or None",
+            obj.repr()?
+        )));
+    }
+    // Anything beyond i128 is as refused as anything beyond the range the caller checks.
+    Ok(Some(obj.extract::<i128>().unwrap_or(i128::MAX)))
+}
+
+/// `jobs`: the worker threads; 0 and too many are refused by the library's pool, with its
+/// messages (`jobs 0: at least one worker is needed`), a negative number as 0 is.
+pub(crate) fn jobs(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    match whole(obj, "jobs", "of worker threads")? {
+        None => Ok(None),
+        Some(n) if n < 0 => Err(argument(format!("jobs {n}: at least one worker is needed"))),
+        Some(n) => match usize::try_from(n) {
+            Ok(n) => Ok(Some(n)),
+            // More than usize holds: the pool's refusal of too many, with the number given.
+            Err(_) => {
+                let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+                let per = solidpend::analysis::JOBS_PER_CORE;
+                Err(argument(format!(
+                    "jobs {n}: at most {} workers ({per} x this machine's {cores} cores)",
+                    cores * per
+                )))
+            }
+        },
+    }
+}
+
+/// `convergence`: the levels of a study, checked by the scenario as `[convergence]` is and
+/// named `convergence` there (a number beyond i64 is refused as i64's extremes are).
+pub(crate) fn convergence(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<i64>> {
+    Ok(
+        whole(obj, "convergence", "of levels, 3 to 6, or 1 for none")?
+            .map(|n| i64::try_from(n).unwrap_or(if n < 0 { i64::MIN } else { i64::MAX })),
+    )
+}
+
+/// `solvers`: a list or tuple of solver ids, with the CLI's message for an unknown one.
+pub(crate) fn solvers(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<SolverId>>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    if obj.is_instance_of::<PyString>() {
+        return Err(argument(format!(
+            "solvers = {}: a list of solver ids, such as [{}], not one str",
+            obj.repr()?,
+            obj.repr()?
+        )));
+    }
+    let items = obj.try_iter().map_err(|_| {
+        argument(format!(
+            "solvers = {}: a list of solver ids, such as [\"rk4\"]",
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
+    let mut ids = Vec::new();
+    for item in items {
+        let item = item?;
+        let Ok(s) = item.cast::<PyString>() else {
+            return Err(argument(format!(
+                "solvers: {} is not a solver id (a str)",
+                item.repr()?
+            )));
+        };
+        let s = s.to_str()?;
+        ids.push(s.parse::<SolverId>().map_err(|_| {
+            argument(format!(
+                "solvers: unknown solver `{s}`; known solvers are {}",
+                SolverId::list()
+            ))
+        })?);
+    }
+    Ok(Some(ids))
+}
