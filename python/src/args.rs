@@ -39,14 +39,7 @@ pub(crate) fn jobs(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
         Some(n) => match usize::try_from(n) {
             Ok(n) => Ok(Some(n)),
             // More than usize holds: the pool's refusal of too many, with the number given.
-            Err(_) => {
-                let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
-                let per = solidpend::analysis::JOBS_PER_CORE;
-                Err(argument(format!(
-                    "jobs {n}: at most {} workers ({per} x this machine's {cores} cores)",
-                    cores * per
-                )))
-            }
+            Err(_) => Err(input_error(solidpend::analysis::too_many_jobs(n, "jobs"))),
         },
     }
 }

@@ -365,8 +365,9 @@ fn write_csv(
         source,
     };
     let get = |key: &str| cols.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
-    let t = get("t").unwrap_or_default();
-    let q = ["theta", "phi", "theta_dot", "phi_dot"].map(|k| get(k).unwrap_or_default());
+    let state = |k: &str| get(k).expect("every trajectory dict has t and the four states");
+    let t = state("t");
+    let q = ["theta", "phi", "theta_dot", "phi_dot"].map(state);
     let (tension, energy, drift) = (get("tension"), get("energy_residual"), get("drift"));
     let mut csv = Csv::new(BufWriter::with_capacity(1 << 16, staging.create(&file)?));
     for k in 0..t.len() {

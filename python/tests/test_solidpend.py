@@ -366,8 +366,10 @@ def test_the_gil_is_released_while_solvers_run() -> None:
     took = time.monotonic() - start
     stop.set()
     counter.join()
-    # Held, the GIL would let the counter run only between the switch interval's checks of a
-    # Python thread, and the run's thread runs no Python: a few ticks at most.
+    # Released, the counter ticks about once a millisecond (measured on moderate: 632 ticks in
+    # 0.724 s and 610 in 0.692 s, 0.87 and 0.88 of one a millisecond); held for the run, it
+    # would not tick at all until the run returned. 0.2 of one a millisecond leaves a loaded
+    # 2-core machine 4x room and still fails a held GIL.
     assert took > 0.2 and ticks > 0.2 * took / 0.001, (ticks, took)
 
 

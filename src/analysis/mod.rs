@@ -424,13 +424,7 @@ pub fn pool(jobs: Option<usize>, flag: &str) -> Result<rayon::ThreadPool, InputE
     let cap = cores.saturating_mul(JOBS_PER_CORE);
     let n = match jobs {
         Some(0) => return refuse(format!("{flag} 0: at least one worker is needed")),
-        Some(n) if n > cap => {
-            return refuse(format!(
-                "{flag} {n}: at most {cap} workers ({JOBS_PER_CORE} x this machine's {cores} \
-                 cores): the solvers are CPU-bound, so more workers only hold more runs in \
-                 memory at once"
-            ));
-        }
+        Some(n) if n > cap => return Err(too_many_jobs(n, flag)),
         Some(n) => n,
         None => cores,
     };
@@ -438,6 +432,19 @@ pub fn pool(jobs: Option<usize>, flag: &str) -> Result<rayon::ThreadPool, InputE
         .num_threads(n)
         .build()
         .or_else(|e| refuse(pool_failure(n, flag, jobs.is_some(), &e)))
+}
+
+/// The refusal of `n` workers, more than [`JOBS_PER_CORE`] x this machine's cores (`n` any
+/// number: the Python binding's may not fit a usize).
+pub fn too_many_jobs(n: impl std::fmt::Display, flag: &str) -> InputError {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cap = cores.saturating_mul(JOBS_PER_CORE);
+    InputError::Argument {
+        message: format!(
+            "{flag} {n}: at most {cap} workers ({JOBS_PER_CORE} x this machine's {cores} cores): \
+             the solvers are CPU-bound, so more workers only hold more runs in memory at once"
+        ),
+    }
 }
 
 /// Why a pool of `n` workers did not start, as a refusal naming `--jobs` (given or not: the

@@ -16,6 +16,7 @@
 //! (SHA-256, so a report can name exactly the file it compared) and counted on the way, and
 //! only the used columns kept, as `f64` vectors (40 bytes a row with rates).
 
+mod arrays;
 mod read;
 mod resample;
 mod spline;
@@ -215,7 +216,7 @@ pub fn from_arrays(
     grid_times: impl Fn(usize) -> f64,
     n_samples: usize,
 ) -> Result<Imported, ImportError> {
-    let table = read::from_arrays(arrays, shown, time, angles, omega)?;
+    let table = arrays::read(arrays, shown, time, angles, omega)?;
     place(
         table,
         ("the arrays start", "the arrays end"),

@@ -31,6 +31,23 @@ pub(super) struct Table {
     pub lines: Option<(u64, u64)>,
 }
 
+/// The factors that turn a value into rad (`angle`), a time into s (divided by `time_div`)
+/// and a rate into rad/s (`rate_mul`); refused when w cannot turn tau into t.
+pub(super) fn units(time: TimeVar, angles: Angles, omega: f64) -> Result<(f64, f64, f64), String> {
+    let angle = match angles {
+        Angles::Rad => 1.0,
+        Angles::Deg => std::f64::consts::PI / 180.0,
+    };
+    let (time_div, rate_mul) = match time {
+        TimeVar::T => (1.0, angle),
+        TimeVar::Tau => (omega, angle * omega),
+    };
+    if !(time_div.is_finite() && time_div > 0.0) {
+        return Err(format!("w = {omega} rad/s cannot turn tau into t"));
+    }
+    Ok((angle, time_div, rate_mul))
+}
+
 /// A reader that hashes and counts every byte passing through it and fails once more than
 /// [`MAX_BYTES`] have come: the limit holds on the bytes read, whatever size the file system
 /// lists (0 for `/proc` files). It keeps its last chunk and the newlines before it, so that
@@ -345,21 +362,8 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
     };
 
     // Unit conversions, applied as each value is read.
-    let angle = match req.angles {
-        Angles::Rad => 1.0,
-        Angles::Deg => std::f64::consts::PI / 180.0,
-    };
-    let (time_div, rate_mul) = match req.time {
-        TimeVar::T => (1.0, angle),
-        TimeVar::Tau => (req.omega, angle * req.omega),
-    };
-    if !(time_div.is_finite() && time_div > 0.0) {
-        return Err(err(
-            None,
-            None,
-            format!("w = {} rad/s cannot turn tau into t", req.omega),
-        ));
-    }
+    let (angle, time_div, rate_mul) =
+        units(req.time, req.angles, req.omega).map_err(|m| err(None, None, m))?;
 
     let mut table = Table {
         t: Vec::new(),
@@ -433,83 +437,4 @@ pub(super) fn read(req: &Request) -> Result<Table, ImportError> {
     table.bytes = source.bytes;
     table.sha256 = digest(source);
     Ok(table)
-}
-
-/// The table of a trajectory in memory ([`super::from_arrays`]): the columns' lengths, every
-/// value and the times checked as a file's rows are, converted the same way, hashed.
-pub(super) fn from_arrays(
-    a: &super::Arrays,
-    shown: &str,
-    time: TimeVar,
-    angles: Angles,
-    omega: f64,
-) -> Result<Table, ImportError> {
-    let err = |message: String| ImportError {
-        file: shown.to_string(),
-        line: None,
-        column: None,
-        message,
-    };
-    let time_name = match time {
-        TimeVar::T => "t",
-        TimeVar::Tau => "tau",
-    };
-    let mut columns: Vec<(&str, &[f64])> =
-        vec![(time_name, a.time), ("theta", a.theta), ("phi", a.phi)];
-    if let Some([td, pd]) = a.rates {
-        columns.extend([("theta_dot", td), ("phi_dot", pd)]);
-    }
-    let n = a.time.len();
-    if let Some((name, c)) = columns.iter().find(|(_, c)| c.len() != n) {
-        return Err(err(format!(
-            "`{name}` has {} values but `{time_name}` has {n}: every column needs one value a \
-             sample",
-            c.len()
-        )));
-    }
-    let angle = match angles {
-        Angles::Rad => 1.0,
-        Angles::Deg => std::f64::consts::PI / 180.0,
-    };
-    let (time_div, rate_mul) = match time {
-        TimeVar::T => (1.0, angle),
-        TimeVar::Tau => (omega, angle * omega),
-    };
-    if !(time_div.is_finite() && time_div > 0.0) {
-        return Err(err(format!("w = {omega} rad/s cannot turn tau into t")));
-    }
-    let mut hasher = Sha256::new();
-    for (name, c) in &columns {
-        if let Some(k) = c.iter().position(|v| !v.is_finite()) {
-            return Err(err(format!(
-                "`{name}[{k}]` = {} is not a finite number",
-                c[k]
-            )));
-        }
-        for v in c.iter() {
-            hasher.update(v.to_le_bytes());
-        }
-    }
-    let t: Vec<f64> = a.time.iter().map(|v| v / time_div).collect();
-    if let Some(k) = (1..n).find(|&k| t[k] <= t[k - 1]) {
-        return Err(err(format!(
-            "`{time_name}[{k}]` = {} does not follow `{time_name}[{}]` = {}: times must \
-             increase strictly",
-            a.time[k],
-            k - 1,
-            a.time[k - 1]
-        )));
-    }
-    let scaled = |c: &[f64], by: f64| c.iter().map(|v| v * by).collect::<Vec<f64>>();
-    Ok(Table {
-        t,
-        theta: scaled(a.theta, angle),
-        phi: scaled(a.phi, angle),
-        rates: a
-            .rates
-            .map(|[td, pd]| [scaled(td, rate_mul), scaled(pd, rate_mul)]),
-        sha256: format!("{:x}", hasher.finalize()),
-        bytes: 8 * (n * columns.len()) as u64,
-        lines: None,
-    })
 }

@@ -92,6 +92,16 @@ fn run(scenario: &Path, out: &Path, name: &str, solvers: Option<&str>) -> PathBu
 
 /// `solidpend diff old new --format json extra...`: the parsed output and the exit code.
 fn diff_json(old: &Path, new: &Path, extra: &[&str]) -> (Value, i32) {
+    diff_json_by(exec, old, new, extra)
+}
+
+/// [`diff_json`] run by `exec` (diff_guards' puts a bound on a hang).
+pub(crate) fn diff_json_by(
+    exec: fn(&[&str]) -> Ran,
+    old: &Path,
+    new: &Path,
+    extra: &[&str],
+) -> (Value, i32) {
     let mut args = vec!["diff", s(old), s(new), "--format", "json"];
     args.extend(extra);
     let r = exec(&args);

@@ -15,8 +15,8 @@ use std::time::{Duration, Instant};
 use serde_json::Value;
 
 use crate::diff::{
-    Ran, class, committed, content, count, edit_json, entries, entry, moved, num, root, s,
-    solver_mut, str_of, subject, what,
+    Ran, class, committed, content, count, diff_json_by, edit_json, entries, entry, moved, num,
+    root, s, solver_mut, str_of, subject, what,
 };
 use crate::folders::{names_in, solidpend};
 
@@ -49,22 +49,10 @@ fn refused(args: &[&str], named: &str) -> Ran {
     r
 }
 
-/// `solidpend diff old new --format json extra...`: the parsed output and the exit code.
+/// `solidpend diff old new --format json extra...`, bounded by [`HANG`]: the parsed output
+/// and the exit code.
 fn diff_json(old: &Path, new: &Path, extra: &[&str]) -> (Value, i32) {
-    let mut args = vec!["diff", s(old), s(new), "--format", "json"];
-    args.extend(extra);
-    let r = exec(&args);
-    assert!(
-        r.code == 0 || r.code == 1,
-        "diff {} {}: exit {}: {}",
-        old.display(),
-        new.display(),
-        r.code,
-        r.stderr
-    );
-    let v: Value = serde_json::from_str(&r.stdout)
-        .unwrap_or_else(|e| panic!("diff --format json printed no JSON ({e}): {}", r.stdout));
-    (v, r.code)
+    diff_json_by(exec, old, new, extra)
 }
 
 /// The values that are not unchanged.
