@@ -45,7 +45,7 @@ def main() -> int:
     mb = 1e6
     base = vm("VmRSS")
     reset_peak()
-    run = solidpend.run(text, solvers=["rk4"])
+    run = solidpend.run(solidpend.Scenario.from_toml(text), solvers=["rk4"])
     phase1 = vm("VmHWM")
     held = vm("VmRSS")
     reset_peak()

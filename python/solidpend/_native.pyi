@@ -1,29 +1,30 @@
 """Type stubs of ``solidpend._native``, the Rust extension (python/src/). Units: s, m, kg, rad,
 rad/s, N, J. Every function refuses bad input with ``InputError`` before any work.
 
-The ``TypedDict`` classes here (``Trajectory``, ``ErrorTable``, ``Failure``,
-``ImportedArrays``) describe the dicts the functions take and return; they exist for type
-checkers only, so import them under ``if typing.TYPE_CHECKING:``."""
+The ``TypedDict`` classes (``Trajectory``, ``ImportedArrays``, ``ErrorTable``, ``Failure``)
+describe the dicts the functions take and return; they are defined in ``solidpend._types``,
+at run time too, and exported by ``solidpend``."""
 
 import os
-from typing import Any, Optional, TypedDict, Union
+from typing import Any, Optional, SupportsIndex, Union
 
 import numpy as np
-import numpy.typing as npt
+
+from ._types import ErrorTable, Failure, ImportedArrays, Trajectory
 
 __version__: str
 #: ``solidpend <version> (commit <hash>)``: the build, as run.json and sweep.json record it.
 library_version: str
 
-#: A scenario: a path (``os.PathLike``, or a ``str`` naming an existing file or holding no
-#: newline and no ``=``), TOML text (any other ``str``), a dict of the TOML's tables, or
-#: ``None`` for the embedded default (paper-h200).
-Scenario = Union[str, "os.PathLike[str]", dict[str, Any], None]
+#: A scenario's source: a path (every ``str``, and any ``os.PathLike``), a dict of the TOML's
+#: tables, a ``Scenario`` (TOML text: ``Scenario.from_toml(text)``), or ``None`` for the
+#: embedded default (paper-h200).
+ScenarioLike = Union[str, "os.PathLike[str]", dict[str, Any], "Scenario", None]
 #: Solver ids: a list or tuple of str (one str is refused).
 Solvers = Union[list[str], tuple[str, ...], None]
 Path = Union[str, "os.PathLike[str]"]
-
-FloatArray = npt.NDArray[np.float64]
+#: An int argument: anything ``operator.index`` takes (an int, a numpy integer), not a bool.
+Index = SupportsIndex
 
 class InputError(ValueError):
     """Input refused before any work, with the message the CLI prints (file, key, value, rule)."""
@@ -34,35 +35,21 @@ class OutputError(OSError):
 class SolverError(RuntimeError):
     """The reference failed, so nothing could be compared; other failures are in ``Run.failed``."""
 
-class Failure(TypedDict):
-    solver: str
-    #: The sample time at which it failed, s.
-    t_s: float
-    message: str
-    #: One sentence, as the report states it.
-    sentence: str
+class Scenario:
+    """A scenario read and validated once (its imported files read then), to pass to
+    ``explain``, ``run`` or ``compare``. ``Scenario(source)`` takes any ``ScenarioLike``."""
 
-class Trajectory(TypedDict, total=False):
-    """One output's samples on the scenario's grid; read-only views, no copy."""
-
-    t: FloatArray  # s
-    theta: FloatArray  # rad
-    phi: FloatArray  # rad
-    theta_dot: FloatArray  # rad/s
-    phi_dot: FloatArray  # rad/s
-    tension: FloatArray  # N (the engine's joint force; the exact model's for the ODE solvers)
-    energy_residual: FloatArray  # J, E(t) - E(0) - W(t)
-    drift: FloatArray  # m, the engine's string-length error
-    slack: npt.NDArray[np.bool_]  # whether the engine's rope carried no force
-
-class ErrorTable(TypedDict):
-    """One row per compared solver and quantity (theta, phi, theta_dot, phi_dot)."""
-
-    solver: list[str]
-    quantity: list[str]
-    max_abs: FloatArray  # rad or rad/s
-    rms: FloatArray  # rad or rad/s
-    relative: FloatArray  # max-abs over the reference's amplitude of the quantity
+    def __init__(self, source: ScenarioLike = None) -> None: ...
+    @staticmethod
+    def from_toml(text: str) -> Scenario:
+        """The scenario in TOML text (named ``<string>`` in messages; without a ``name`` key it
+        is named ``scenario``): the one door for text, since every ``str`` is a path."""
+    @property
+    def name(self) -> str:
+        """The scenario's name; ``Run.write`` makes ``<out>/<name>``."""
+    @property
+    def source(self) -> str:
+        """Where it came from: the path as given, ``<string>``, ``<dict>`` or the default's label."""
 
 class Run:
     """A finished run of one scenario, held in memory (nothing is written until ``write``)."""
@@ -78,7 +65,8 @@ class Run:
         """The ids of the solvers that ran, ``reference`` first, in the report's order."""
     @property
     def failed(self) -> list[Failure]:
-        """The solvers that failed (the run still returns; ``run`` in the CLI exits 1)."""
+        """The solvers that failed (the run still returns; ``run`` in the CLI exits 1);
+        ``trajectory(solver)`` gives each one's samples before its failure."""
     @property
     def warnings(self) -> list[str]:
         """The model's and the trajectories' warnings, as the CLI prints them."""
@@ -87,35 +75,24 @@ class Run:
         """Every compared solver's error against the reference (summary.json's values)."""
     @property
     def trajectories(self) -> list[str]:
-        """The names ``trajectory`` takes: the solvers, then ``<id>.extrapolated``."""
+        """The complete outputs, the report's CSV files: the solvers that ran, then
+        ``<id>.extrapolated``."""
     def trajectory(self, id: str) -> Trajectory:
-        """Output ``id``'s samples: 1-D float64 arrays (``slack`` bool), read-only, no copy."""
+        """Output ``id``'s samples: 1-D float64 arrays (``slack`` bool), read-only, no copy. A
+        failed solver's id gives its samples before the failure, with a ``RuntimeWarning``."""
     def write(self, out: Optional[Path] = None) -> str:
         """Writes the CLI's report folder ``<out>/<name>`` (``out`` None: ``reports``); returns
         its path. Refuses (``InputError``, nothing written) a folder solidpend did not make, a
         link, or one holding the scenario file."""
 
-class ImportedArrays(TypedDict, total=False):
-    """A trajectory of your own: ``t`` (s) or ``tau`` (= w t, rad), ``theta``, ``phi`` (rad or
-    deg), optionally both ``theta_dot``, ``phi_dot`` (per s, or per unit tau); ``angles``:
-    ``"rad"`` (default) or ``"deg"``."""
-
-    t: npt.ArrayLike
-    tau: npt.ArrayLike
-    theta: npt.ArrayLike
-    phi: npt.ArrayLike
-    theta_dot: npt.ArrayLike
-    phi_dot: npt.ArrayLike
-    angles: str
-
-def explain(scenario: Scenario = None) -> dict[str, Any]:
+def explain(scenario: ScenarioLike = None) -> dict[str, Any]:
     """The scenario as validated, its groups, modes and warnings (``explain --format json``)."""
 
 def run(
-    scenario: Scenario = None,
+    scenario: ScenarioLike = None,
     solvers: Solvers = None,
-    convergence: Optional[int] = None,
-    jobs: Optional[int] = None,
+    convergence: Optional[Index] = None,
+    jobs: Optional[Index] = None,
 ) -> Run:
     """Runs the scenario's solvers (``solidpend run``): ``solvers`` selects ids (``reference``
     always runs), ``convergence`` N in 3..6 adds dt-halving studies (1 turns the scenario's
@@ -123,19 +100,19 @@ def run(
     ``KeyboardInterrupt`` within a sample."""
 
 def compare(
-    scenario: Scenario,
-    trajectories: dict[str, ImportedArrays],
+    scenario: ScenarioLike,
+    trajectories: dict[str, Union[ImportedArrays, Trajectory]],
     solvers: Solvers = None,
-    convergence: Optional[int] = None,
-    jobs: Optional[int] = None,
+    convergence: Optional[Index] = None,
+    jobs: Optional[Index] = None,
 ) -> Run:
     """Each trajectory run as the solver ``imported-<name>``, exactly as
     ``[solvers.imported.<name>]`` compares a CSV file, beside the reference and the scenario's
     solvers (or ``solvers``)."""
 
-def sweep(sweep: Path, jobs: Optional[int] = None) -> dict[str, np.ndarray]:
+def sweep(sweep: Path, jobs: Optional[Index] = None) -> dict[str, np.ndarray]:
     """Every point of a sweep file, as points.csv's columns: ``point`` int64, ``solver``,
     ``status``, ``message`` str arrays, every other column float64 (NaN where not measured)."""
 
-def claims(file: Path, jobs: Optional[int] = None) -> dict[str, Any]:
+def claims(file: Path, jobs: Optional[Index] = None) -> dict[str, Any]:
     """A claims file's claims judged in each of its worlds: claims.json's content."""

@@ -1,33 +1,57 @@
 //! The keyword arguments the functions share, checked as the CLI checks its flags and refused
-//! with `InputError` naming the argument as the caller gave it: `jobs` and `convergence` must
-//! be ints (not bools, which Python counts as ints), `solvers` a list or tuple of ids (not one
-//! str, which Python would iterate letter by letter).
+//! with `InputError` naming the argument as the caller gave it (a clipped excerpt of it,
+//! `crate::shown`): `jobs` and `convergence` take whatever `operator.index` takes (an int, a
+//! numpy integer scalar or 0-d array) but not a bool (Python's, which it counts as an int, or
+//! numpy's), `solvers` a list or tuple of ids (not one str, which Python would iterate letter
+//! by letter).
 
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyInt, PyString};
+use pyo3::types::{PyBool, PyString};
 
 use solidpend::error::InputError as LibInputError;
 use solidpend::spec::SolverId;
 
-use crate::input_error;
+use crate::{input_error, shown};
 
 fn argument(message: String) -> PyErr {
     input_error(LibInputError::Argument { message })
 }
 
-/// A whole number given as `name`, or `None`.
+/// Whether `obj` is a bool: Python's, or numpy's (`numpy.bool_`, named `bool` in numpy 2).
+pub(crate) fn is_bool(obj: &Bound<'_, PyAny>) -> bool {
+    obj.is_instance_of::<PyBool>()
+        || obj
+            .get_type()
+            .name()
+            .is_ok_and(|n| n == "bool" || n == "bool_")
+}
+
+/// A whole number given as `name` (what `operator.index` takes, but not a bool), or `None`.
 fn whole(obj: Option<&Bound<'_, PyAny>>, name: &str, what: &str) -> PyResult<Option<i128>> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return Ok(None);
     };
-    if obj.is_instance_of::<PyBool>() || !obj.is_instance_of::<PyInt>() {
-        return Err(argument(format!(
+    let refuse = || {
+        argument(format!(
             "{name} = {}: must be a whole number ({what}) or None",
-            obj.repr()?
-        )));
+            shown(obj)
+        ))
+    };
+    if is_bool(obj) {
+        return Err(refuse());
     }
-    // Anything beyond i128 is as refused as anything beyond the range the caller checks.
-    Ok(Some(obj.extract::<i128>().unwrap_or(i128::MAX)))
+    let operator = obj.py().import("operator")?;
+    let n = operator
+        .call_method1("index", (obj,))
+        .map_err(|_| refuse())?;
+    // Beyond i128 is as refused as anything beyond the range the caller checks, on its side.
+    Ok(Some(n.extract::<i128>().unwrap_or_else(|_| {
+        if n.lt(0).unwrap_or(false) {
+            i128::MIN
+        } else {
+            i128::MAX
+        }
+    })))
 }
 
 /// `jobs`: the worker threads; 0 and too many are refused by the library's pool, with its
@@ -61,14 +85,14 @@ pub(crate) fn solvers(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<Sol
     if obj.is_instance_of::<PyString>() {
         return Err(argument(format!(
             "solvers = {}: a list of solver ids, such as [{}], not one str",
-            obj.repr()?,
-            obj.repr()?
+            shown(obj),
+            shown(obj)
         )));
     }
     let items = obj.try_iter().map_err(|_| {
         argument(format!(
             "solvers = {}: a list of solver ids, such as [\"rk4\"]",
-            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+            shown(obj)
         ))
     })?;
     let mut ids = Vec::new();
@@ -77,13 +101,14 @@ pub(crate) fn solvers(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<Sol
         let Ok(s) = item.cast::<PyString>() else {
             return Err(argument(format!(
                 "solvers: {} is not a solver id (a str)",
-                item.repr()?
+                shown(&item)
             )));
         };
         let s = s.to_str()?;
         ids.push(s.parse::<SolverId>().map_err(|_| {
             argument(format!(
-                "solvers: unknown solver `{s}`; known solvers are {}",
+                "solvers: unknown solver `{}`; known solvers are {}",
+                solidpend::scenario::excerpt(s, solidpend::scenario::EXCERPT_CHARS),
                 SolverId::list()
             ))
         })?);

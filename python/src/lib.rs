@@ -1,12 +1,15 @@
 //! `solidpend._native`, the Python extension: the library's commands (`explain`, `run`,
 //! `compare`, `sweep`, `claims`) as functions over the same crate the binary runs, with no
-//! semantics of their own. Scenarios come in as a path, TOML text or a dict (`source`); the
+//! semantics of their own. Scenarios come in as a path (every `str` is one), a dict, a
+//! `solidpend.Scenario` (TOML text through `Scenario.from_toml`) or `None` (`source`); the
 //! work runs with the GIL released on a thread of its own while the calling thread waits and
 //! runs Python's signal handlers every [`POLL`] (`work`), so Ctrl-C raises `KeyboardInterrupt`
 //! within a sample; a trajectory is handed to numpy without a copy (`run`). Bad input raises
 //! `solidpend.InputError`, a `ValueError`, with the message the CLI prints after `error: `.
 
 mod args;
+mod compare;
+mod kept;
 mod run;
 mod source;
 mod sweep;
@@ -40,6 +43,14 @@ pub(crate) fn input_error(e: LibInputError) -> PyErr {
     InputError::new_err(e.to_string())
 }
 
+/// A Python value as a message quotes it: its `repr`, control characters escaped and cut to
+/// the library's [`EXCERPT_CHARS`](solidpend::scenario::EXCERPT_CHARS), as the CLI's messages
+/// quote a file's line, so a scenario given as bytes or a long str is never echoed whole.
+pub(crate) fn shown(obj: &Bound<'_, PyAny>) -> String {
+    let repr = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+    solidpend::scenario::excerpt(&repr, solidpend::scenario::EXCERPT_CHARS)
+}
+
 /// A JSON document as the dict (or list) `json.loads` makes of its text: the same values a
 /// reader of the file the CLI writes gets.
 pub(crate) fn json_to_py<'py>(
@@ -59,8 +70,8 @@ fn explain<'py>(
     py: Python<'py>,
     scenario: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let sc = source::scenario(py, scenario)?;
-    json_to_py(py, &solidpend::render::explain::value(&sc))
+    let given = source::scenario(py, scenario)?;
+    json_to_py(py, &solidpend::render::explain::value(&given.scenario))
 }
 
 /// `solidpend.claims(file, jobs=None)`: judge a claims file's claims in each of its worlds; the
@@ -94,9 +105,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("library_version", solidpend::sweep::build())?;
     m.add_function(wrap_pyfunction!(explain, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
-    m.add_function(wrap_pyfunction!(run::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(claims, m)?)?;
     m.add_class::<run::Run>()?;
+    m.add_class::<source::Given>()?;
     Ok(())
 }

@@ -1,32 +1,34 @@
-//! `solidpend.run` and `solidpend.compare`, and the [`Run`] they return.
+//! `solidpend.run`, and the [`Run`] it and `compare` return.
 //!
-//! A run's samples are collected column by column as the solvers make them ([`Kept`], each
-//! column reserved at the grid's length once, so it never grows by copying) and each column
-//! is handed to numpy as it is (`PyArray1::from_vec`: numpy's array points at the Rust
-//! buffer, no copy), read-only, because every call of `Run.trajectory` returns the same
-//! arrays. `Run.write` writes the report folder the CLI writes, its CSVs from those columns
-//! through the CLI's own CSV writer, so the files are the same bytes.
+//! A run's samples are collected column by column as the solvers make them (`kept`) and each
+//! column is handed to numpy without a copy, read-only, because every call of
+//! `Run.trajectory` returns the same arrays. A failed solver's samples before its failure are
+//! kept too: `trajectory` returns them with a `RuntimeWarning` naming the failure, and
+//! `trajectories` and `write` leave them out, as the CLI writes no CSV for a failed solver.
+//! `Run.write` writes the report folder the CLI writes, its CSVs from those columns through
+//! the CLI's own CSV writer, so the files are the same bytes.
 
 use std::collections::BTreeMap;
+use std::ffi::CString;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::create_exception;
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyRuntimeError, PyRuntimeWarning};
 use pyo3::prelude::*;
-use pyo3::types::{IntoPyDict, PyDict, PyList};
+use pyo3::types::{PyDict, PyList};
 
-use solidpend::analysis::{self, Analysis, Streams};
+use solidpend::analysis::{self, Analysis};
 use solidpend::error::{InputError as LibInputError, SolveError};
-use solidpend::import::{Angles, Arrays, TimeVar};
 use solidpend::output::{self, Kind};
 use solidpend::render::{self, Invocation, csv::Csv};
-use solidpend::scenario::Scenario;
+use solidpend::scenario::{EXCERPT_CHARS, Scenario, excerpt};
 use solidpend::solvers::{Sample, Samples};
 use solidpend::spec::SolverId;
 
+use crate::kept::{Columns, Kept, STATE_NAMES, arrays};
+use crate::source::Given;
 use crate::{args, input_error, source, work};
 
 create_exception!(
@@ -37,101 +39,6 @@ create_exception!(
      report). Any other solver's failure is reported in `Run.failed`, not raised."
 );
 
-/// One output's samples, column by column: t (s), theta, phi (rad), theta_dot, phi_dot
-/// (rad/s), then the diagnostics the solver provides.
-#[derive(Default)]
-struct Columns {
-    t: Vec<f64>,
-    q: [Vec<f64>; 4],
-    tension: Option<Vec<f64>>,
-    energy_residual: Option<Vec<f64>>,
-    drift: Option<Vec<f64>>,
-    slack: Option<Vec<bool>>,
-}
-
-impl Columns {
-    fn with_capacity(n: usize) -> Columns {
-        Columns {
-            t: Vec::with_capacity(n),
-            q: std::array::from_fn(|_| Vec::with_capacity(n)),
-            ..Columns::default()
-        }
-    }
-}
-
-/// Every output of a run, kept in memory as [`Columns`].
-struct Kept {
-    n_samples: usize,
-    kept: Mutex<BTreeMap<String, Columns>>,
-}
-
-struct Sink<'a> {
-    into: &'a Kept,
-    name: String,
-    columns: Columns,
-}
-
-impl Samples for Sink<'_> {
-    fn push(&mut self, s: &Sample) {
-        let n = self.into.n_samples;
-        let c = &mut self.columns;
-        let first = c.t.is_empty();
-        c.t.push(s.t);
-        for (column, v) in c.q.iter_mut().zip(s.state) {
-            column.push(v);
-        }
-        for (column, value) in [
-            (&mut c.tension, s.tension),
-            (&mut c.energy_residual, s.energy_residual),
-            (&mut c.drift, s.drift),
-        ] {
-            if first && value.is_some() {
-                *column = Some(Vec::with_capacity(n));
-            }
-            if let (Some(col), Some(v)) = (column.as_mut(), value) {
-                col.push(v);
-            }
-        }
-        if first && s.slack.is_some() {
-            c.slack = Some(Vec::with_capacity(n));
-        }
-        if let (Some(col), Some(v)) = (c.slack.as_mut(), s.slack) {
-            col.push(v);
-        }
-    }
-}
-
-impl Drop for Sink<'_> {
-    fn drop(&mut self) {
-        let mut kept = self.into.kept.lock().unwrap_or_else(|e| e.into_inner());
-        kept.insert(
-            std::mem::take(&mut self.name),
-            std::mem::take(&mut self.columns),
-        );
-    }
-}
-
-impl Streams for Kept {
-    fn open(&self, name: &str) -> Option<Box<dyn Samples + Send + '_>> {
-        Some(Box::new(Sink {
-            into: self,
-            name: name.to_string(),
-            columns: Columns::with_capacity(self.n_samples),
-        }))
-    }
-    fn discard(&self, name: &str) {
-        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
-        kept.remove(name);
-    }
-    /// An anonymous file in the system's temporary folder, as the library's `Collect` uses.
-    fn scratch(&self) -> Option<std::fs::File> {
-        tempfile::tempfile().ok()
-    }
-}
-
-/// The column names of a trajectory dict, in the CSV's order.
-const STATE_NAMES: [&str; 5] = ["t", "theta", "phi", "theta_dot", "phi_dot"];
-
 /// A finished run: the analysis (what summary.json states), every output's arrays, and how it
 /// was asked for.
 #[pyclass(frozen, module = "solidpend")]
@@ -140,6 +47,9 @@ pub struct Run {
     invocation: Invocation,
     /// Each output (a solver id, or `<id>.extrapolated`) and its dict of read-only arrays.
     trajectories: Vec<(String, Py<PyDict>)>,
+    /// Each solver that failed, with its samples before the failure and the warning that
+    /// `trajectory` gives with them.
+    partial: Vec<(String, Py<PyDict>, CString)>,
     /// summary.json's text.
     summary: String,
     /// The scenario file, when it came from one: `write` refuses to write over it.
@@ -225,8 +135,9 @@ impl Run {
         Ok(d)
     }
 
-    /// The names `trajectory` takes: every solver that ran, then `<id>.extrapolated` for each
-    /// convergence study's Richardson extrapolation.
+    /// The complete outputs `trajectory` takes, the report's CSV files: every solver that ran,
+    /// then `<id>.extrapolated` for each convergence study's Richardson extrapolation. (A
+    /// failed solver's samples before its failure are taken by its id too: see `failed`.)
     #[getter]
     fn trajectories(&self) -> Vec<String> {
         self.trajectories.iter().map(|(n, _)| n.clone()).collect()
@@ -237,21 +148,38 @@ impl Run {
     /// solver's diagnostics, `tension` (N), `energy_residual` (J), `drift` (m) and `slack`
     /// (bool), whichever it provides. The arrays are read-only views of the run's own memory
     /// (no copy); every call returns the same ones. `numpy.array(a)` copies one to change it.
+    /// A solver that failed gives its samples before the failure, with a `RuntimeWarning`
+    /// saying where it failed (`formula-pole failed at t = 1 s: ...`).
     fn trajectory<'py>(&self, py: Python<'py>, id: &str) -> PyResult<Bound<'py, PyDict>> {
-        match self.trajectories.iter().find(|(n, _)| n == id) {
-            Some((_, d)) => d.bind(py).copy(),
-            None => Err(input_error(LibInputError::Argument {
-                message: format!(
-                    "trajectory({id:?}): no such output in scenario {}; it has {}",
-                    self.analysis.scenario.name,
-                    self.trajectories
-                        .iter()
-                        .map(|(n, _)| n.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            })),
+        if let Some((_, d)) = self.trajectories.iter().find(|(n, _)| n == id) {
+            return d.bind(py).copy();
         }
+        if let Some((_, d, warning)) = self.partial.iter().find(|(n, ..)| n == id) {
+            let category = py.get_type::<PyRuntimeWarning>();
+            PyErr::warn(py, category.as_any(), warning, 1)?;
+            return d.bind(py).copy();
+        }
+        let failed: Vec<String> = self
+            .analysis
+            .failed
+            .iter()
+            .filter(|f| self.analysis.find(f.solver).is_some())
+            .map(|f| format!("; {}", f.sentence()))
+            .collect();
+        Err(input_error(LibInputError::Argument {
+            message: format!(
+                "trajectory({:?}): no such output in scenario {}; it has {}{}",
+                excerpt(id, EXCERPT_CHARS),
+                self.analysis.scenario.name,
+                self.trajectories
+                    .iter()
+                    .map(|(n, _)| n.as_str())
+                    .chain(self.partial.iter().map(|(n, ..)| n.as_str()))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                failed.concat()
+            ),
+        }))
     }
 
     /// Writes the report folder `<out>/<name>` that `solidpend run` writes (the CSVs,
@@ -403,16 +331,20 @@ fn invocation(call: &str, sc: &Scenario) -> Invocation {
     }
 }
 
-/// Prepares and executes `sc` (everything refused before anything runs) into a [`Run`].
-fn execute(
+/// Prepares and executes `given` (everything refused before anything runs) into a [`Run`].
+pub(crate) fn execute(
     py: Python<'_>,
     call: &str,
-    sc: Scenario,
+    given: Given,
     selection: Option<Vec<SolverId>>,
     convergence: Option<i64>,
     jobs: Option<usize>,
 ) -> PyResult<Run> {
     let pool = solidpend::analysis::pool(jobs, "jobs").map_err(input_error)?;
+    let Given {
+        scenario: sc,
+        file: input,
+    } = given;
     let sc = match convergence {
         None => sc,
         Some(1) => sc
@@ -422,25 +354,19 @@ fn execute(
             .with_convergence(Some(n), "convergence")
             .map_err(input_error)?,
     };
-    // Absolute now: a later `os.chdir` must not make `write` miss the file it protects.
-    let input = (!sc.source.starts_with('<'))
-        .then(|| std::path::absolute(&sc.source).unwrap_or_else(|_| PathBuf::from(&sc.source)));
     let invocation = invocation(call, &sc);
     // Newton shooting for a periodic orbit can take a while: Ctrl-C is honoured.
     let prepared = work::detached(py, || {
         analysis::prepare_as(sc, selection.as_deref(), "solvers")
     })?
     .map_err(input_error)?;
-    let kept = Kept {
-        n_samples: prepared.scenario.time.n_samples(),
-        kept: Mutex::new(BTreeMap::new()),
-    };
+    let kept = Kept::new(prepared.scenario.time.n_samples());
     let result: Result<Analysis, SolveError> = work::detached(py, || {
         pool.install(|| analysis::execute(prepared, &|_| {}, &kept))
     })?;
     let analysis = result.map_err(|e| SolverError::new_err(e.to_string()))?;
     let summary = String::from_utf8(render::summary::render(&analysis)).expect("JSON is UTF-8");
-    let mut kept = kept.kept.into_inner().unwrap_or_else(|e| e.into_inner());
+    let (mut kept, discarded) = kept.into_parts();
     // In the order of the report's CSV files.
     let mut trajectories = Vec::new();
     for file in render::csv_names(&analysis) {
@@ -449,42 +375,46 @@ fn execute(
             trajectories.push((name, arrays(py, c)?.unbind()));
         }
     }
+    let partial = partial(py, &analysis, discarded)?;
     Ok(Run {
         analysis,
         invocation,
         trajectories,
+        partial,
         summary,
         input,
     })
 }
 
-/// One output's columns as a dict of read-only numpy arrays, each owning its Rust buffer.
-fn arrays<'py>(py: Python<'py>, c: Columns) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let readonly = |a: Bound<'py, PyAny>| -> PyResult<Bound<'py, PyAny>> {
-        a.call_method("setflags", (), Some(&[("write", false)].into_py_dict(py)?))?;
-        Ok(a)
-    };
-    let [theta, phi, theta_dot, phi_dot] = c.q;
-    for (key, v) in STATE_NAMES
+/// Each solver that failed, not only its convergence study (whose run is complete): its
+/// samples before the failure (`discarded` by the analysis) and the warning they come with.
+fn partial(
+    py: Python<'_>,
+    analysis: &Analysis,
+    mut discarded: BTreeMap<String, Columns>,
+) -> PyResult<Vec<(String, Py<PyDict>, CString)>> {
+    let mut partial = Vec::new();
+    for f in analysis
+        .failed
         .iter()
-        .zip([c.t, theta, phi, theta_dot, phi_dot])
+        .filter(|f| analysis.find(f.solver).is_none())
     {
-        d.set_item(key, readonly(PyArray1::from_vec(py, v).into_any())?)?;
+        let name = f.solver.to_string();
+        let Some(c) = discarded.remove(&name) else {
+            continue;
+        };
+        let held = match c.span() {
+            (1, Some((t, _))) => format!("holds the one sample before the failure, t = {t} s"),
+            (n, Some((first, last))) => {
+                format!("holds the {n} samples before the failure, t = {first} to {last} s")
+            }
+            (_, None) => "is empty: it failed at the first sample".to_string(),
+        };
+        let warning = format!("{}; its trajectory {held}", f.sentence());
+        let warning = CString::new(warning.replace('\0', "\\0")).expect("no NUL left");
+        partial.push((name, arrays(py, c)?.unbind(), warning));
     }
-    for (key, v) in [
-        ("tension", c.tension),
-        ("energy_residual", c.energy_residual),
-        ("drift", c.drift),
-    ] {
-        if let Some(v) = v {
-            d.set_item(key, readonly(PyArray1::from_vec(py, v).into_any())?)?;
-        }
-    }
-    if let Some(v) = c.slack {
-        d.set_item("slack", readonly(PyArray1::from_vec(py, v).into_any())?)?;
-    }
-    Ok(d)
+    Ok(partial)
 }
 
 /// `solidpend.run(scenario=None, solvers=None, convergence=None, jobs=None) -> Run`: what
@@ -500,169 +430,6 @@ pub(crate) fn run(
 ) -> PyResult<Run> {
     let selection = args::solvers(solvers)?;
     let (convergence, jobs) = (args::convergence(convergence)?, args::jobs(jobs)?);
-    let sc = source::scenario(py, scenario)?;
-    execute(py, "run", sc, selection, convergence, jobs)
-}
-
-/// The keys a trajectory dict of `compare` may have.
-const TRAJECTORY_KEYS: [&str; 7] = ["t", "tau", "theta", "phi", "theta_dot", "phi_dot", "angles"];
-
-/// `solidpend.compare(scenario, trajectories, solvers=None, convergence=None, jobs=None) ->
-/// Run`: each trajectory (`{"t": ..., "theta": ..., "phi": ...}`, optionally `theta_dot`,
-/// `phi_dot`, `tau` instead of `t`, `"angles": "deg"`) run as the imported solver
-/// `imported-<name>`, exactly as `[solvers.imported.<name>]` imports a CSV file.
-#[pyfunction]
-#[pyo3(signature = (scenario, trajectories, solvers=None, convergence=None, jobs=None))]
-pub(crate) fn compare(
-    py: Python<'_>,
-    scenario: Option<&Bound<'_, PyAny>>,
-    trajectories: &Bound<'_, PyDict>,
-    solvers: Option<&Bound<'_, PyAny>>,
-    convergence: Option<&Bound<'_, PyAny>>,
-    jobs: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Run> {
-    let mut selection = args::solvers(solvers)?;
-    let (convergence, jobs) = (args::convergence(convergence)?, args::jobs(jobs)?);
-    let mut sc = source::scenario(py, scenario)?;
-    let file = sc.source.clone();
-    // Every refusal names the scenario, the trajectory's key and the value, as a file's do.
-    let refuse = |key: &str, value: String, rule: &str| {
-        input_error(LibInputError::Invalid {
-            file: file.clone(),
-            key: key.to_string(),
-            value,
-            rule: rule.to_string(),
-        })
-    };
-    if trajectories.is_empty() {
-        return Err(refuse(
-            "trajectories",
-            "{}".into(),
-            "give at least one, as {\"name\": {\"t\": ..., \"theta\": ..., \"phi\": ...}}",
-        ));
-    }
-    let numpy = py.import("numpy")?;
-    let repr = |v: &Bound<'_, PyAny>| {
-        let r = v.repr().map(|r| r.to_string()).unwrap_or_default();
-        if r.chars().count() > 60 {
-            format!("{}...", r.chars().take(60).collect::<String>())
-        } else {
-            r
-        }
-    };
-    for (name, t) in trajectories.iter() {
-        let Ok(name) = name.extract::<String>() else {
-            return Err(refuse("trajectories", repr(&name), "a name must be a str"));
-        };
-        let key = format!("trajectories[{name:?}]");
-        let t = t.cast::<PyDict>().map_err(|_| {
-            refuse(
-                &key,
-                repr(&t),
-                "must be a dict of arrays, {\"t\": ..., \"theta\": ..., \"phi\": ...}",
-            )
-        })?;
-        for k in t.keys() {
-            if !k
-                .extract::<String>()
-                .is_ok_and(|k| TRAJECTORY_KEYS.contains(&k.as_str()))
-            {
-                return Err(refuse(
-                    &key,
-                    repr(&k),
-                    &format!(
-                        "is not a key of a trajectory; the keys are {}",
-                        TRAJECTORY_KEYS.join(", ")
-                    ),
-                ));
-            }
-        }
-        // Each column as a 1-D float64 array, from anything numpy reads as real numbers.
-        let column = |k: &str| -> PyResult<Option<PyReadonlyArray1<'_, f64>>> {
-            let Some(v) = t.get_item(k)? else {
-                return Ok(None);
-            };
-            let at = format!("{key}.{k}");
-            let a = numpy
-                .call_method1("asarray", (&v,))
-                .map_err(|e| refuse(&at, repr(&v), &format!("not an array of numbers: {e}")))?;
-            let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
-            if !matches!(kind.as_str(), "f" | "i" | "u") {
-                let dtype = a.getattr("dtype")?.str()?.to_string();
-                return Err(refuse(
-                    &at,
-                    repr(&v),
-                    &format!("must be an array of real numbers, not of {dtype}"),
-                ));
-            }
-            let a = numpy.call_method1("ascontiguousarray", (a, "float64"))?;
-            a.extract::<PyReadonlyArray1<f64>>()
-                .map(Some)
-                .map_err(|_| refuse(&at, repr(&v), "must be one-dimensional"))
-        };
-        let (time, time_var) = match (column("t")?, column("tau")?) {
-            (Some(_), Some(_)) => {
-                return Err(refuse(
-                    &key,
-                    "{...}".into(),
-                    "gives both t and tau; give one",
-                ));
-            }
-            (Some(t), None) => (t, TimeVar::T),
-            (None, Some(tau)) => (tau, TimeVar::Tau),
-            (None, None) => {
-                return Err(refuse(
-                    &key,
-                    "{...}".into(),
-                    "needs a time array, t (s) or tau (rad)",
-                ));
-            }
-        };
-        let need =
-            |k: &str| column(k)?.ok_or_else(|| refuse(&key, "{...}".into(), &format!("needs {k}")));
-        let (theta, phi) = (need("theta")?, need("phi")?);
-        let rates = match (column("theta_dot")?, column("phi_dot")?) {
-            (Some(a), Some(b)) => Some([a, b]),
-            (None, None) => None,
-            _ => {
-                return Err(refuse(
-                    &key,
-                    "{...}".into(),
-                    "gives one rate without the other: give theta_dot and phi_dot, or neither",
-                ));
-            }
-        };
-        let angles = match t.get_item("angles")? {
-            None => Angles::Rad,
-            Some(a) => match a.extract::<String>().ok().as_deref() {
-                Some("rad") => Angles::Rad,
-                Some("deg") => Angles::Deg,
-                _ => {
-                    return Err(refuse(
-                        &format!("{key}.angles"),
-                        repr(&a),
-                        "expected \"rad\" or \"deg\"",
-                    ));
-                }
-            },
-        };
-        let arrays = Arrays {
-            time: time.as_slice()?,
-            theta: theta.as_slice()?,
-            phi: phi.as_slice()?,
-            rates: match &rates {
-                Some([a, b]) => Some([a.as_slice()?, b.as_slice()?]),
-                None => None,
-            },
-        };
-        // Reading and resampling a long trajectory takes a while: off the GIL, Ctrl-C honoured.
-        sc = work::detached(py, || {
-            sc.with_arrays(&name, &key, "<arrays>", &arrays, time_var, angles)
-        })?
-        .map_err(input_error)?;
-        if let Some(sel) = selection.as_mut() {
-            sel.push(SolverId::imported(&name));
-        }
-    }
-    execute(py, "compare", sc, selection, convergence, jobs)
+    let given = source::scenario(py, scenario)?;
+    execute(py, "run", given, selection, convergence, jobs)
 }

@@ -1,18 +1,22 @@
-//! Where a scenario comes from: `None` (the embedded default, `paper-h200`), a path (any
-//! `os.PathLike`, or a `str` that names an existing file or holds no newline and no `=`), TOML
-//! text (any other `str`), or a dict of the TOML's tables (turned into TOML text, then read as a
-//! file's text is; nested at most [`MAX_DEPTH`] deep, so a dict that contains itself is
-//! refused rather than followed). Text and
-//! dicts are named `<string>` and `<dict>` in messages; a relative path inside them (an
-//! imported CSV) is relative to the working folder, as for the embedded default.
+//! Where a scenario comes from: `None` (the embedded default, `paper-h200`), a path (every
+//! `str`, and any `os.PathLike`), a dict of the TOML's tables (turned into TOML text, then read
+//! as a file's text is; nested at most [`MAX_DEPTH`] deep, so a dict that contains itself is
+//! refused rather than followed), or a [`Given`] scenario, `solidpend.Scenario`, whose
+//! `from_toml` is the one door for TOML text. Every function that takes a scenario takes all
+//! of these. Text and dicts are named `<string>` and `<dict>` in messages; a relative path
+//! inside them (an imported CSV) is relative to the working folder, as for the embedded
+//! default. Anything else (bytes among them) is refused quoting a clipped, escaped excerpt of
+//! it (`crate::shown`), never the whole value.
+
+use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyByteArray, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use solidpend::error::InputError as LibInputError;
-use solidpend::scenario::Scenario;
+use solidpend::scenario::{EXCERPT_CHARS, Scenario, excerpt};
 
-use crate::{input_error, work};
+use crate::{input_error, shown, work};
 
 /// The name a scenario given as text or a dict takes when it sets none.
 pub(crate) const DEFAULT_NAME: &str = "scenario";
@@ -22,39 +26,148 @@ pub(crate) const DEFAULT_NAME: &str = "scenario";
 /// the native stack's limit.
 pub(crate) const MAX_DEPTH: usize = 64;
 
-/// Whether a `str` is TOML text rather than a path: not the name of an existing file, and
-/// holding a newline or an `=` (which no TOML document lacks and few paths have).
-pub(crate) fn is_text(s: &str) -> bool {
-    (s.contains('\n') || s.contains('=')) && !std::path::Path::new(s).is_file()
+/// What a `str` that could not be read as a path is told when it looks like the TOML text
+/// the binding once read from a `str` (it holds a newline or an `=`).
+const TEXT_DOOR: &str =
+    "a str is always a path: give TOML text as solidpend.Scenario.from_toml(text)";
+
+/// `solidpend.Scenario`: a scenario read and validated once (its imported files read then),
+/// to pass to `explain`, `run` or `compare` as any other source is. `Scenario(source)` takes
+/// what those functions take; `Scenario.from_toml(text)` reads TOML text.
+#[pyclass(frozen, module = "solidpend", name = "Scenario")]
+#[derive(Clone)]
+pub(crate) struct Given {
+    pub(crate) scenario: Scenario,
+    /// The file it was read from, made absolute when it was read (an `os.chdir` later does
+    /// not change which file `Run.write` protects); `None` for text, a dict or the default.
+    pub(crate) file: Option<PathBuf>,
+}
+
+#[pymethods]
+impl Given {
+    #[new]
+    #[pyo3(signature = (source=None))]
+    fn new(py: Python<'_>, source: Option<&Bound<'_, PyAny>>) -> PyResult<Given> {
+        scenario(py, source)
+    }
+
+    /// The scenario in TOML text, named `<string>` in messages.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &Bound<'_, PyAny>) -> PyResult<Given> {
+        let Ok(text) = text.cast::<PyString>() else {
+            return Err(refused("text", text, "must be a str of TOML text"));
+        };
+        let text = text.to_str()?.to_string();
+        let parsed = work::detached(py, || {
+            Scenario::parse(&text, "<string>", Some(DEFAULT_NAME))
+        })?;
+        Ok(Given {
+            scenario: parsed.map_err(input_error)?,
+            file: None,
+        })
+    }
+
+    /// The scenario's name: `Run.write` makes `<out>/<name>`.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.scenario.name
+    }
+
+    /// Where it came from, as messages name it: the path as given, `<string>`, `<dict>` or the
+    /// embedded default's label.
+    #[getter]
+    fn source(&self) -> &str {
+        &self.scenario.source
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<solidpend.Scenario {} from {}>",
+            self.scenario.name,
+            excerpt(&self.scenario.source, EXCERPT_CHARS)
+        )
+    }
+}
+
+/// The refusal of `obj` given as argument `name`, quoting a clipped excerpt of it; bytes are
+/// told how to give what they most likely hold.
+fn refused(name: &str, obj: &Bound<'_, PyAny>, rule: &str) -> PyErr {
+    let bytes = obj.is_instance_of::<PyBytes>() || obj.is_instance_of::<PyByteArray>();
+    let rule = if bytes {
+        "bytes are neither a path nor text: give TOML text as \
+         solidpend.Scenario.from_toml(data.decode()), or a path as a str or os.PathLike"
+    } else {
+        rule
+    };
+    input_error(LibInputError::Argument {
+        message: format!("{name} = {}: {rule}", shown(obj)),
+    })
 }
 
 /// The validated scenario `obj` names, holds or describes.
-pub(crate) fn scenario(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
+pub(crate) fn scenario(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Given> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
-        return Ok(Scenario::embedded_default());
+        return Ok(Given {
+            scenario: Scenario::embedded_default(),
+            file: None,
+        });
     };
+    if let Ok(given) = obj.cast::<Given>() {
+        return Ok(given.get().clone());
+    }
     // Validation reads the files a scenario imports: long enough to want Ctrl-C.
-    let parsed = if let Ok(d) = obj.cast::<PyDict>() {
+    if let Ok(d) = obj.cast::<PyDict>() {
         let text = dict_to_toml(d)?;
-        work::detached(py, || Scenario::parse(&text, "<dict>", Some(DEFAULT_NAME)))?
-    } else if let Ok(s) = obj.cast::<PyString>() {
-        let s = s.to_str()?.to_string();
-        if is_text(&s) {
-            work::detached(py, || Scenario::parse(&s, "<string>", Some(DEFAULT_NAME)))?
-        } else {
-            work::detached(py, || Scenario::load(std::path::Path::new(&s)))?
-        }
-    } else if let Ok(path) = obj.extract::<std::path::PathBuf>() {
-        work::detached(py, || Scenario::load(&path))?
+        let parsed = work::detached(py, || Scenario::parse(&text, "<dict>", Some(DEFAULT_NAME)))?;
+        return Ok(Given {
+            scenario: parsed.map_err(input_error)?,
+            file: None,
+        });
+    }
+    let (path, from_str) = if let Ok(s) = obj.cast::<PyString>() {
+        (PathBuf::from(s.to_str()?), true)
+    } else if obj.is_instance_of::<PyBytes>() {
+        // `os.fspath` would take bytes as a path; they are far likelier a file's content.
+        return Err(refused("scenario", obj, ""));
+    } else if let Ok(path) = obj.extract::<PathBuf>() {
+        (path, false)
     } else {
-        return Err(input_error(LibInputError::Argument {
-            message: format!(
-                "scenario = {}: expected a path, TOML text or a dict of the scenario's tables",
-                obj.repr()?
-            ),
-        }));
+        return Err(refused(
+            "scenario",
+            obj,
+            "expected a path (a str or os.PathLike), a dict of the scenario's tables, a \
+             solidpend.Scenario (TOML text: Scenario.from_toml(text)) or None",
+        ));
     };
-    parsed.map_err(input_error)
+    let loaded = work::detached(py, || Scenario::load(&path))?;
+    let scenario = loaded.map_err(|e| match e {
+        LibInputError::Read { source, .. } if from_str && looks_like_text(&path) => {
+            // Text of many lines is quoted as a file's line is; a path of one is named whole.
+            let s = path.to_string_lossy();
+            let named = if s.contains('\n') {
+                excerpt(&s, EXCERPT_CHARS)
+            } else {
+                s.into_owned()
+            };
+            input_error(LibInputError::Argument {
+                message: format!("{named}: cannot read it: {source}; {TEXT_DOOR}"),
+            })
+        }
+        e => input_error(e),
+    })?;
+    // Absolute now: a later `os.chdir` must not make `write` miss the file it protects.
+    let file = std::path::absolute(&path).unwrap_or(path);
+    Ok(Given {
+        scenario,
+        file: Some(file),
+    })
+}
+
+/// Whether a path that could not be read holds a newline or an `=`, as TOML text does: what
+/// the binding read as text before every `str` became a path.
+fn looks_like_text(path: &Path) -> bool {
+    let s = path.to_string_lossy();
+    s.contains('\n') || s.contains('=')
 }
 
 /// A dict of TOML tables as TOML text. Values may be bool, int, float, str, lists, tuples and
@@ -104,11 +217,7 @@ fn value(v: &Bound<'_, PyAny>, path: &str, depth: usize) -> PyResult<toml::Value
             ),
         ));
     }
-    let numpy_bool = v
-        .get_type()
-        .name()
-        .is_ok_and(|n| n == "bool" || n == "bool_");
-    Ok(if v.is_instance_of::<PyBool>() || numpy_bool {
+    Ok(if crate::args::is_bool(v) {
         toml::Value::Boolean(v.is_truthy()?)
     } else if v.is_instance_of::<PyInt>() {
         match v.extract::<i64>() {

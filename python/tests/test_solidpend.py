@@ -21,24 +21,7 @@ import numpy as np
 import pytest
 
 import solidpend
-from conftest import ROOT, run_cli
-
-MODERATE = ROOT / "scenarios" / "moderate.toml"
-
-
-@pytest.fixture(scope="module")
-def moderate_cli(cli: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The CLI's report folder of `moderate`."""
-    out = tmp_path_factory.mktemp("cli")
-    done = run_cli(cli, "run", str(MODERATE), "--out", str(out))
-    assert done.returncode == 0, done.stderr
-    return out / "moderate"
-
-
-@pytest.fixture(scope="module")
-def moderate() -> solidpend.Run:
-    return solidpend.run(MODERATE)
-
+from conftest import MODERATE, ROOT, run_cli, same_bits
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:
     """A solidpend CSV's columns, each field parsed by Python's float (exact: the files are
@@ -47,13 +30,6 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
     return {name: np.array([float(r[i]) for r in body]) for i, name in enumerate(header)}
-
-
-def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
-    """Equal bit for bit (so -0.0 differs from 0.0, and a NaN equals only the same NaN)."""
-    a = np.ascontiguousarray(a, dtype=np.float64)
-    b = np.ascontiguousarray(b, dtype=np.float64)
-    return a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64))
 
 
 def test_arrays_equal_the_cli_csvs_bit_for_bit(moderate: solidpend.Run, moderate_cli: Path) -> None:
@@ -274,7 +250,8 @@ def test_bad_arrays_and_arguments_name_the_key_and_value(moderate: solidpend.Run
 def test_a_scenario_as_text_or_dict_runs_as_its_file(moderate: solidpend.Run) -> None:
     as_dict = tomllib.loads(MODERATE.read_text())
     as_dict["name"] = "moderate"
-    for given in (as_dict, MODERATE.read_text().replace("[string]", 'name = "moderate"\n\n[string]', 1)):
+    text = MODERATE.read_text().replace("[string]", 'name = "moderate"\n\n[string]', 1)
+    for given in (as_dict, solidpend.Scenario.from_toml(text)):
         r = solidpend.run(given, solvers=["rk4"])
         assert r.name == "moderate"
         assert r.errors["max_abs"].tolist() == moderate.errors["max_abs"][:4].tolist()
@@ -306,9 +283,9 @@ def test_a_failed_solver_is_reported_and_the_run_returns(cli: Path, tmp_path: Pa
     assert r.failed[0]["sentence"] in done.stdout + done.stderr
 
 
-def long_scenario() -> str:
+def long_scenario() -> solidpend.Scenario:
     """moderate, run for 10^5 s with the reference and rk4 only: minutes of work."""
-    return (
+    return solidpend.Scenario.from_toml(
         MODERATE.read_text()
         .split("[check]")[0]
         .replace("duration = 60.0", "duration = 100000.0")
@@ -336,8 +313,9 @@ def test_ctrl_c_interrupts_a_long_run_within_a_second() -> None:
     ):
         sent.clear()
         timer = threading.Timer(1.0, interrupt)
-        timer.start()
+        # Before the timer starts: its 1 s wait may begin before `start()` returns.
         start = time.monotonic()
+        timer.start()
         with pytest.raises(KeyboardInterrupt):
             call()
         caught = time.monotonic()
