@@ -159,16 +159,9 @@ impl Run {
             PyErr::warn(py, category.as_any(), warning, 1)?;
             return d.bind(py).copy();
         }
-        let failed: Vec<String> = self
-            .analysis
-            .failed
-            .iter()
-            .filter(|f| self.analysis.find(f.solver).is_some())
-            .map(|f| format!("; {}", f.sentence()))
-            .collect();
         Err(input_error(LibInputError::Argument {
             message: format!(
-                "trajectory({:?}): no such output in scenario {}; it has {}{}",
+                "trajectory(\"{}\"): no such output in scenario {}; it has {}",
                 excerpt(id, EXCERPT_CHARS),
                 self.analysis.scenario.name,
                 self.trajectories
@@ -176,8 +169,7 @@ impl Run {
                     .map(|(n, _)| n.as_str())
                     .chain(self.partial.iter().map(|(n, ..)| n.as_str()))
                     .collect::<Vec<_>>()
-                    .join(", "),
-                failed.concat()
+                    .join(", ")
             ),
         }))
     }
